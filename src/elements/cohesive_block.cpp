@@ -634,13 +634,16 @@ void CohesiveBlock::rollback() {
   _t = _c;
 }
 
-void CohesiveBlock::tangent(std::span<const double> u, bool nlgeom, double dt, std::span<double> ke) const {
+void CohesiveBlock::tangent(std::span<const double> u, bool nlgeom, double dt, std::span<double> ke,
+                            std::int32_t first, std::int32_t count) const {
   ensure_derived();  // after explicit increments d_visc and y are rebuilt on demand
   const std::size_t n = static_cast<std::size_t>(_n);
+  const auto e0 = static_cast<std::size_t>(first);
+  const std::size_t ne = count < 0 ? n - e0 : static_cast<std::size_t>(count);
   const int nd = _npe * _dim;
   const laws::CohesiveLaw& law = _viscous ? _law : _law_inviscid;
-  std::fill(ke.begin(), ke.end(), 0.0);
-  for (std::size_t e = 0; e < n; ++e) {
+  std::fill_n(ke.begin(), ne * static_cast<std::size_t>(nd * nd), 0.0);
+  for (std::size_t e = e0; e < e0 + ne; ++e) {
     if (!_c.status[e]) continue;
     double frame[3][3], sep[3][3];
     if (_dim == 2) kinematics<2>(e, u.data(), nlgeom, frame, sep);
@@ -650,7 +653,7 @@ void CohesiveBlock::tangent(std::span<const double> u, bool nlgeom, double dt, s
       frame[2][1] = frame[0][2] * frame[1][0] - frame[0][0] * frame[1][2];
       frame[2][2] = frame[0][0] * frame[1][1] - frame[0][1] * frame[1][0];
     }
-    double* K = ke.data() + e * static_cast<std::size_t>(nd * nd);
+    double* K = ke.data() + (e - e0) * static_cast<std::size_t>(nd * nd);
     const double w = _area0[e] / _nq;
     for (int q = 0; q < _nq; ++q) {
       const std::size_t p = e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q);

@@ -664,15 +664,18 @@ void SolidBlock::add_volume_share(std::span<double> m) const {
       m[static_cast<std::size_t>(_node[a * n + e])] += _vol[e] / _npe;
 }
 
-void SolidBlock::tangent(std::span<const double> u, bool nlgeom, std::span<double> ke) const {
+void SolidBlock::tangent(std::span<const double> u, bool nlgeom, std::span<double> ke, std::int32_t first,
+                         std::int32_t count) const {
   const auto n = static_cast<std::size_t>(_n);
+  const auto e0 = static_cast<std::size_t>(first);
+  const auto ne = count < 0 ? n - e0 : static_cast<std::size_t>(count);
   const int d = _dim, npe = _npe, nd = npe * d, nv = d == 2 ? 3 : 6;
   const auto ud = static_cast<std::size_t>(d);
   const std::size_t stride = static_cast<std::size_t>(nd * nd);
   const int cs = d == 2 ? 3 : 6;  // row stride of the stiffness in SolidStiffness::c
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(n); ++ei) {
-    const auto e = static_cast<std::size_t>(ei);
+  for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(ne); ++ei) {
+    const auto e = e0 + static_cast<std::size_t>(ei);
     double g[4][3] = {};
     std::size_t k[4];
     for (int a = 0; a < npe; ++a) {
@@ -740,7 +743,7 @@ void SolidBlock::tangent(std::span<const double> u, bool nlgeom, std::span<doubl
         CB[r][c] = acc;
       }
     const double w = _vol[e];
-    double* K = ke.data() + e * stride;
+    double* K = ke.data() + static_cast<std::size_t>(ei) * stride;
     for (int r = 0; r < nd; ++r)
       for (int c = 0; c < nd; ++c) {
         double acc = 0.0;

@@ -9,7 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "cleave/core/format.hpp"
 
@@ -446,8 +451,12 @@ struct DirectSolver::Impl {
         return false;
       }
       lnz = stats_lnz;
+      allocate_factor();
     }
-    cholmod_factorize(&s, L, &cc);
+    {
+      SerialOpenMP serial;
+      cholmod_factorize(&s, L, &cc);
+    }
     if (cc.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
       err = cat("CHOLMOD: not positive definite (equation ", L->minor + 1, ")");
       return false;
@@ -458,6 +467,38 @@ struct DirectSolver::Impl {
     }
     return true;
   }
+
+  /// The numeric factor's storage, allocated right after the analysis and first touched by
+  /// all threads (memory is zeroed page by page at the first touch, which on a virtual machine
+  /// costs about as much as the factorisation's BLAS calls on one thread; CHOLMOD would touch
+  /// it from one thread). If the allocation fails here, cholmod_factorize tries again.
+  void allocate_factor() {
+    if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
+    auto* x = static_cast<char*>(L->x);
+    const std::size_t bytes = L->xsize * sizeof(double);
+    constexpr std::size_t chunk = std::size_t{2} << 20;
+    const auto n_chunks = static_cast<std::int64_t>((bytes + chunk - 1) / chunk);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n_chunks; ++k) {
+      const std::size_t a = static_cast<std::size_t>(k) * chunk;
+      std::memset(x + a, 0, std::min(chunk, bytes - a));
+    }
+  }
+
+  /// CHOLMOD 3's supernodal factorisation opens OpenMP regions of a fixed 4 threads (its
+  /// CHOLMOD_OMP_NUM_THREADS), whatever OMP_NUM_THREADS says, around its scatter loops. On
+  /// one thread that oversubscribes the machine; on two it competes with the BLAS threads.
+  /// Measured on the 108k-equation C3D4 cantilever (bench/run-static-benchmark), a repeated
+  /// factorisation took 3.3 s (1 thread) and 2.4 s (2 BLAS threads) with those regions, 2.5 s
+  /// and 1.8 s with them serial. This guard makes every OpenMP region opened while it lives
+  /// run on one thread (max-active-levels 0); the BLAS keeps its own threads.
+  struct SerialOpenMP {
+#ifdef _OPENMP
+    int levels = omp_get_max_active_levels();
+    SerialOpenMP() { omp_set_max_active_levels(0); }
+    ~SerialOpenMP() { omp_set_max_active_levels(levels); }
+#endif
+  };
 
   bool lu(const SparseMatrix& m, std::string& err) {
     if (!symbolic) {

@@ -293,22 +293,26 @@ void StaticRun::assemble_tangent(double h) {
   const auto t0 = Clock::now();
   SparseMatrix& K = _sys.k;
   K.zero();
-  auto ke_size = [](const ElementScatter& sc) {
+  // Element matrices in chunks: a buffer for all of them (224 MB for 194k C3D4) costs more in
+  // first-touch page faults than the kernel takes to fill it.
+  constexpr std::int32_t chunk = 4096;
+  auto in_chunks = [&](const ElementScatter& sc, auto&& fill) {
     const auto nd = static_cast<std::size_t>(sc.dofs_per_element());
-    return static_cast<std::size_t>(sc.size()) * nd * nd;
+    _ke.resize(static_cast<std::size_t>(std::min(chunk, sc.size())) * nd * nd);
+    for (std::int32_t e0 = 0; e0 < sc.size(); e0 += chunk) {
+      const std::int32_t count = std::min(chunk, sc.size() - e0);
+      fill(e0, count);
+      sc.add(_ke, e0, count, K);
+    }
   };
-  for (std::size_t b = 0; b < _disc.solids.size(); ++b) {
-    const auto& sc = _sys.solid_scatter[b];
-    _ke.resize(ke_size(sc));
-    _disc.solids[b].tangent(_s.u, _nlgeom, _ke);
-    sc.add(_ke, 0, sc.size(), K);
-  }
-  for (std::size_t b = 0; b < _disc.cohesive.size(); ++b) {
-    const auto& sc = _sys.cohesive_scatter[b];
-    _ke.resize(ke_size(sc));
-    _disc.cohesive[b].tangent(_s.u, _nlgeom, h, _ke);
-    sc.add(_ke, 0, sc.size(), K);
-  }
+  for (std::size_t b = 0; b < _disc.solids.size(); ++b)
+    in_chunks(_sys.solid_scatter[b], [&](std::int32_t e0, std::int32_t count) {
+      _disc.solids[b].tangent(_s.u, _nlgeom, _ke, e0, count);
+    });
+  for (std::size_t b = 0; b < _disc.cohesive.size(); ++b)
+    in_chunks(_sys.cohesive_scatter[b], [&](std::int32_t e0, std::int32_t count) {
+      _disc.cohesive[b].tangent(_s.u, _nlgeom, h, _ke, e0, count);
+    });
   for (std::int32_t i = 0; i < K.n; ++i) {
     double& d = K.val[static_cast<std::size_t>(K.diag[static_cast<std::size_t>(i)])];
     if (_c > 0.0) {

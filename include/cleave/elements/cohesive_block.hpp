@@ -53,9 +53,11 @@ class CohesiveBlock {
   /// through commit()). Elements whose damage reaches the cap are deleted if deletion is on.
   CohesiveSums add_internal_force(std::span<const double> u, bool nlgeom, double dt, bool commit,
                                   std::span<double> f);
-  /// Newton: adds the element stiffness (consistent tangent) as dense element matrices,
-  /// dofs ordered node by node. `ke` receives n * (npe*dim)^2 values.
-  void tangent(std::span<const double> u, bool nlgeom, double dt, std::span<double> ke) const;
+  /// Newton: the element stiffness (consistent tangent) as dense element matrices, dofs
+  /// ordered node by node, for the `count` elements from `first` on (count < 0: to the end);
+  /// element e at ke[(e - first) * (npe*dim)^2].
+  void tangent(std::span<const double> u, bool nlgeom, double dt, std::span<double> ke,
+               std::int32_t first = 0, std::int32_t count = -1) const;
   void commit();    ///< trial -> state
   void rollback();  ///< state -> trial
   /// Abaqus/Standard regularises damage with the section's viscosity; Abaqus/Explicit does

@@ -84,9 +84,11 @@ class SolidBlock {
 
   /// Newton: the element stiffness d(f_int)/du at displacements `u`, consistent with
   /// add_internal_force without bulk viscosity. Dense per element, dofs node by node (row
-  /// a*dim + i), element e at ke[e*nd*nd] with nd = npe*dim. Small strain: V B^T C B. NLGEOM:
-  /// total Lagrangian St. Venant-Kirchhoff, V B(F)^T C B(F) + V (dN_a . S . dN_b) I.
-  void tangent(std::span<const double> u, bool nlgeom, std::span<double> ke) const;
+  /// a*dim + i), for the `count` elements from `first` on (count < 0: to the end), element e
+  /// at ke[(e - first)*nd*nd] with nd = npe*dim. Small strain: V B^T C B. NLGEOM: total
+  /// Lagrangian St. Venant-Kirchhoff, V B(F)^T C B(F) + V (dN_a . S . dN_b) I.
+  void tangent(std::span<const double> u, bool nlgeom, std::span<double> ke, std::int32_t first = 0,
+               std::int32_t count = -1) const;
   /// Adds volume / npe of every element to `m` (one entry per node): the lumped mass at unit
   /// density (static stabilisation).
   void add_volume_share(std::span<double> m) const;

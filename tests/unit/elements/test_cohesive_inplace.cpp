@@ -126,6 +126,14 @@ TEST_CASE("CohesiveBlock: explicit in-place evaluation equals trial + commit, an
       expl.tangent(ut, false, 1e-6, ke1);
       newton.tangent(ut, false, 1e-6, ke2);
       CHECK(same(ke1, ke2));
+      {  // a range of elements (the static solver assembles in chunks) is that slice
+        const std::int32_t first = expl.size() / 3, count = expl.size() / 2;
+        const std::size_t per = nke / static_cast<std::size_t>(expl.size());
+        std::vector<double> part(static_cast<std::size_t>(count) * per, -1.0);
+        expl.tangent(ut, false, 1e-6, part, first, count);
+        CHECK(part == std::vector<double>(ke1.begin() + first * static_cast<std::ptrdiff_t>(per),
+                                          ke1.begin() + (first + count) * static_cast<std::ptrdiff_t>(per)));
+      }
       // A Newton evaluation after explicit ones starts from the explicit state; rolled back,
       // the block reports that state again.
       const Out before = outputs(expl, dim);

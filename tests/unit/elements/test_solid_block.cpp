@@ -92,6 +92,13 @@ TEST_CASE("SolidBlock::tangent equals finite differences of add_internal_force")
       CHECK(kmax > 10.0);
       CHECK(err / kmax < 1e-7);
       CHECK(sym / kmax < 1e-12); // hyperelastic: the tangent is symmetric
+      // one element on its own (the static solver assembles in chunks) is that slice
+      const auto per = static_cast<std::size_t>(b.n_nodes_per_element() * b.dim()) *
+                       static_cast<std::size_t>(b.n_nodes_per_element() * b.dim());
+      std::vector<double> all(per * 2), second(per, -1.0);
+      b.tangent(u, nlgeom, all);
+      b.tangent(u, nlgeom, second, 1, 1);
+      CHECK(second == std::vector<double>(all.begin() + static_cast<std::ptrdiff_t>(per), all.end()));
     }
 }
 
