@@ -6,10 +6,10 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
 
 #ifdef _OPENMP
@@ -17,6 +17,7 @@
 #endif
 
 #include "cleave/core/format.hpp"
+#include "cleave/core/memory.hpp"
 
 namespace cleave::solvers {
 
@@ -246,46 +247,19 @@ void ElementScatter::add(std::span<const double> ke, std::int32_t e0, std::int32
 
 namespace {
 
-// Large SuiteSparse buffers (the factor: hundreds of MB) are faulted in 4 kB pages one by
-// one; on a virtual machine each fault is expensive. Asking for transparent huge pages on
-// such buffers (THP in "madvise" mode) cut the factorisation of a 108k-equation C3D4 model
-// by about a fifth. Advice only: where THP is off, nothing changes.
-constexpr std::size_t kHugeFrom = std::size_t{8} << 20;
-void advise_huge(void* p, std::size_t bytes) {
-  if (!p || bytes < kHugeFrom) return;
-  constexpr std::uintptr_t h = std::uintptr_t{2} << 20;
-  const auto b = (reinterpret_cast<std::uintptr_t>(p) + h - 1) & ~(h - 1);
-  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(h - 1);
-  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-}
-void* huge_malloc(std::size_t n) {
-  void* p = std::malloc(n);
-  advise_huge(p, n);
-  return p;
-}
-void* huge_calloc(std::size_t n, std::size_t size) {
-  void* p = std::calloc(n, size);
-  advise_huge(p, n * size);
-  return p;
-}
-void* huge_realloc(void* q, std::size_t n) {
-  void* p = std::realloc(q, n);
-  advise_huge(p, n);
-  return p;
-}
+// SuiteSparse allocates through cleave's big-block functions (core/memory.hpp): the factor
+// (hundreds of MB) and the workspaces get transparent huge pages.
 void use_huge_pages() {
   static std::once_flag once;
   std::call_once(once, [] {
-    SuiteSparse_config.malloc_func = huge_malloc;
-    SuiteSparse_config.calloc_func = huge_calloc;
-    SuiteSparse_config.realloc_func = huge_realloc;
+    SuiteSparse_config.malloc_func = big_alloc;
+    SuiteSparse_config.calloc_func = big_calloc;
+    SuiteSparse_config.realloc_func = big_realloc;
     SuiteSparse_config.free_func = std::free;
   });
 }
 
 } // namespace
-
-void* huge_page_malloc(std::size_t bytes) { return huge_malloc(bytes); }
 
 namespace {
 
@@ -376,6 +350,7 @@ struct DirectSolver::Impl {
   /// Symbolic analysis with a group ordering (or CHOLMOD's own); fills `analysis`.
   cholmod_factor* analyze(cholmod_sparse& s, const SparseMatrix& m, Ordering ord,
                           std::string& analysis) {
+    const auto t0 = std::chrono::steady_clock::now();
     if (ord == Ordering::Cholmod) {
       cc.nmethods = 0;
       cholmod_factor* f = cholmod_analyze(&s, &cc);
@@ -394,8 +369,9 @@ struct DirectSolver::Impl {
     GroupGraph G = group_graph(m, first);
     cholmod_sparse gs = G.view();
     const auto ng = first.size() - 1;
-    auto order = [&](Ordering o) -> cholmod_factor* {
-      std::vector<std::int32_t> gperm(ng), perm;
+    // the ordering of the groups by `o`, empty if it failed
+    auto group_order = [&](Ordering o) {
+      std::vector<std::int32_t> gperm(ng);
       int ok = 0;
       if (o == Ordering::Amd) {
         ok = cholmod_amd(&gs, nullptr, 0, gperm.data(), &cc);
@@ -406,7 +382,46 @@ struct DirectSolver::Impl {
         ok = cholmod_nested_dissection(&gs, nullptr, 0, gperm.data(), cparent.data(),
                                        cmember.data(), &cc) >= 0;
       }
-      if (!ok) return nullptr;
+      if (!ok) gperm.clear();
+      return gperm;
+    };
+    // nnz(L) and flops of the group graph's own factor under a group ordering (simplicial
+    // symbolic analysis only: a few ms where the equations' supernodal one takes 0.1 s)
+    auto group_fill = [&](std::vector<std::int32_t>& gperm, double& glnz, double& gfl) {
+      const int super = cc.supernodal;
+      cc.supernodal = CHOLMOD_SIMPLICIAL;
+      cc.nmethods = 1;
+      cc.method[0].ordering = CHOLMOD_GIVEN;
+      cholmod_factor* g = cholmod_analyze_p(&gs, gperm.data(), nullptr, 0, &cc);
+      cc.supernodal = super;
+      glnz = cc.lnz;
+      gfl = cc.fl;
+      if (!g) return false;
+      cholmod_free_factor(&g, &cc);
+      return true;
+    };
+    Ordering used = ord == Ordering::Auto ? Ordering::Amd : ord;
+    std::vector<std::int32_t> gperm = group_order(used);
+    if (!gperm.empty() && ord == Ordering::Auto) {
+      // AMD, unless its factor is large and costly; then METIS, if it needs fewer flops. The
+      // choice is made on the group graph: with groups of b equations, nnz(L) and anz grow
+      // by about b^2 and the flops by b^3, so the rule for the equations (nnz(L) >= 5 anz and
+      // flops >= 500 nnz(L)) reads nnz(L_g) >= 5 anz_g and b flops_g >= 500 nnz(L_g) here.
+      double glnz = 0.0, gfl = 0.0;
+      const double ganz = 0.5 * static_cast<double>(G.i.size() + ng);
+      const double b = static_cast<double>(m.n) / static_cast<double>(ng);
+      if (group_fill(gperm, glnz, gfl) && glnz >= 5.0 * ganz && b * gfl >= 500.0 * glnz) {
+        std::vector<std::int32_t> metis = group_order(Ordering::Metis);
+        double mlnz = 0.0, mfl = 0.0;
+        if (!metis.empty() && group_fill(metis, mlnz, mfl) && mfl < gfl) {
+          gperm = std::move(metis);
+          used = Ordering::Metis;
+        }
+      }
+    }
+    cholmod_factor* f = nullptr;
+    if (!gperm.empty()) {
+      std::vector<std::int32_t> perm;
       perm.reserve(static_cast<std::size_t>(m.n));
       for (const auto g : gperm)
         for (auto e = first[static_cast<std::size_t>(g)];
@@ -414,29 +429,14 @@ struct DirectSolver::Impl {
           perm.push_back(e);
       cc.nmethods = 1;
       cc.method[0].ordering = CHOLMOD_GIVEN;
-      return cholmod_analyze_p(&s, perm.data(), nullptr, 0, &cc);
-    };
-    Ordering used = ord == Ordering::Auto ? Ordering::Amd : ord;
-    cholmod_factor* f = order(used);
-    double lnz = cc.lnz, fl = cc.fl;
-    if (f && ord == Ordering::Auto) {
-      const double anz = 0.5 * static_cast<double>(m.nnz() + m.n);
-      if (lnz >= 5.0 * anz && fl >= 500.0 * lnz) {
-        cholmod_factor* g = order(Ordering::Metis);
-        if (g && cc.fl < fl) {
-          cholmod_free_factor(&f, &cc);
-          f = g;
-          used = Ordering::Metis;
-          lnz = cc.lnz;
-          fl = cc.fl;
-        } else if (g) {
-          cholmod_free_factor(&g, &cc);
-        }
-      }
+      f = cholmod_analyze_p(&s, perm.data(), nullptr, 0, &cc);
     }
+    const double lnz = cc.lnz, fl = cc.fl;
     analysis = cat("ordering ", name(used), ord == Ordering::Auto ? " (auto)" : "", " on ", ng,
                    ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups",
-                   ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops");
+                   ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops; ordering and analysis ",
+                   fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
+                   " s");
     stats_lnz = lnz;
     return f;
   }
@@ -469,20 +469,17 @@ struct DirectSolver::Impl {
   }
 
   /// The numeric factor's storage, allocated right after the analysis and first touched by
-  /// all threads (memory is zeroed page by page at the first touch, which on a virtual machine
-  /// costs about as much as the factorisation's BLAS calls on one thread; CHOLMOD would touch
-  /// it from one thread). If the allocation fails here, cholmod_factorize tries again.
+  /// all threads: the kernel zeroes each page at its first touch, which on a virtual machine
+  /// can take a second per GB on one thread (the host backs the page then), and CHOLMOD would
+  /// touch it from one thread. One write per 4 kB page faults it in; CHOLMOD zeroes each
+  /// supernode itself. If the allocation fails here, cholmod_factorize tries again.
   void allocate_factor() {
     if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
-    auto* x = static_cast<char*>(L->x);
-    const std::size_t bytes = L->xsize * sizeof(double);
-    constexpr std::size_t chunk = std::size_t{2} << 20;
-    const auto n_chunks = static_cast<std::int64_t>((bytes + chunk - 1) / chunk);
+    auto* x = static_cast<volatile char*>(L->x);
+    const auto bytes = static_cast<std::int64_t>(L->xsize * sizeof(double));
 #pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < n_chunks; ++k) {
-      const std::size_t a = static_cast<std::size_t>(k) * chunk;
-      std::memset(x + a, 0, std::min(chunk, bytes - a));
-    }
+    for (std::int64_t a = 0; a < bytes; a += 4096)
+      x[a] = 0;
   }
 
   /// CHOLMOD 3's supernodal factorisation opens OpenMP regions of a fixed 4 threads (its

@@ -200,7 +200,7 @@ private:
   double _stab_fraction = 0.0, _c = 0.0;
   std::vector<std::int32_t> _work_dofs;
   std::vector<double> _u_n, _du_prev, _x, _b;
-  std::vector<double, HugePageAllocator<double>> _ke; ///< element matrices of one block
+  std::vector<double> _ke; ///< element matrices of one chunk of a block
   double _dt_prev = 0.0;
   bool _have_prev = false;
   double _q_sum = 0.0;

@@ -47,22 +47,6 @@ struct SparseMatrix {
   void zero() { std::fill(val.begin(), val.end(), 0.0); }
 };
 
-/// malloc() that asks for transparent huge pages on blocks of 8 MB and more (free() frees
-/// it): first-touch page faults of big buffers are expensive on virtual machines.
-void* huge_page_malloc(std::size_t bytes);
-/// Allocator of big element-matrix buffers (huge_page_malloc).
-template <class T> struct HugePageAllocator {
-  using value_type = T;
-  HugePageAllocator() = default;
-  template <class U> HugePageAllocator(const HugePageAllocator<U>&) {}
-  T* allocate(std::size_t n) {
-    if (void* p = huge_page_malloc(n * sizeof(T))) return static_cast<T*>(p);
-    throw std::bad_alloc();
-  }
-  void deallocate(T* p, std::size_t) { std::free(p); }
-  template <class U> bool operator==(const HugePageAllocator<U>&) const { return true; }
-};
-
 /// Collects the (row, column) couples of element matrices, then builds the pattern.
 class PatternBuilder {
 public:

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "cleave/core/format.hpp"
 #include "cleave/solvers/sparse.hpp"
 
 using namespace cleave::solvers;
+using cleave::cat;
 
 namespace {
 
@@ -234,16 +236,10 @@ TEST_CASE("GroupPattern: the same CSC pattern as PatternBuilder; ElementScatter 
   }
 }
 
-TEST_CASE("DirectSolver: every ordering, with and without equation groups, solves the same SPD "
-          "system") {
-  const RandomMesh m(7);
-  GroupPattern gp(m.first);
-  for (int e = 0; e < m.ne; ++e)
-    gp.add_element(m.element_nodes(e));
-  gp.finish();
-  SparseMatrix a = gp.matrix();
-  // SPD: a random symmetric matrix on the pattern made diagonally dominant
-  std::mt19937 rng(11);
+namespace {
+
+/// SPD values on a's pattern: random and symmetric, made diagonally dominant.
+void fill_spd(SparseMatrix& a, std::mt19937& rng) {
   std::uniform_real_distribution<double> d(-1, 1);
   for (std::size_t k = 0; k < a.val.size(); ++k)
     if (static_cast<std::size_t>(a.transpose[k]) >= k)
@@ -255,6 +251,44 @@ TEST_CASE("DirectSolver: every ordering, with and without equation groups, solve
       s += std::abs(a.val[static_cast<std::size_t>(k)]);
     a.val[static_cast<std::size_t>(a.diag[static_cast<std::size_t>(c)])] = s + 1.0;
   }
+}
+
+/// The pattern of nx x ny x nz nodes (nz = 1: a plane) joined by their cells (hexahedra or
+/// quadrilaterals), three equations per node: a solid mesh without its elements' values.
+SparseMatrix grid_pattern(int nx, int ny, int nz, std::vector<std::int32_t>& first) {
+  const int n = nx * ny * nz;
+  first.resize(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i)
+    first[static_cast<std::size_t>(i)] = 3 * i;
+  GroupPattern gp(first);
+  auto id = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
+  for (int k = 0; k < std::max(1, nz - 1); ++k)
+    for (int j = 0; j + 1 < ny; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        std::vector<std::int32_t> cell;
+        for (int dk = 0; dk < (nz > 1 ? 2 : 1); ++dk)
+          for (int dj = 0; dj < 2; ++dj)
+            for (int di = 0; di < 2; ++di)
+              cell.push_back(id(i + di, j + dj, k + dk));
+        gp.add_element(cell);
+      }
+  gp.finish();
+  return gp.matrix();
+}
+
+} // namespace
+
+TEST_CASE("DirectSolver: every ordering, with and without equation groups, solves the same SPD "
+          "system") {
+  const RandomMesh m(7);
+  GroupPattern gp(m.first);
+  for (int e = 0; e < m.ne; ++e)
+    gp.add_element(m.element_nodes(e));
+  gp.finish();
+  SparseMatrix a = gp.matrix();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> d(-1, 1);
+  fill_spd(a, rng);
   std::vector<double> b(static_cast<std::size_t>(a.n)), x(b.size());
   for (auto& v : b)
     v = d(rng);
@@ -275,4 +309,31 @@ TEST_CASE("DirectSolver: every ordering, with and without equation groups, solve
       if (groups && o != Ordering::Cholmod)
         CHECK(s.analysis().find("equation groups") != std::string::npos);
     }
+}
+
+TEST_CASE("DirectSolver: AUTO orders a strip by AMD and a block by METIS, on the fewer flops") {
+  struct Case {
+    int nx, ny, nz;
+    Ordering expect;
+  };
+  for (const Case c : {Case{300, 3, 1, Ordering::Amd}, Case{14, 14, 14, Ordering::Metis}}) {
+    CAPTURE(c.nz);
+    std::vector<std::int32_t> first;
+    SparseMatrix a = grid_pattern(c.nx, c.ny, c.nz, first);
+    std::mt19937 rng(5);
+    fill_spd(a, rng);
+    auto factor = [&](Ordering o) {
+      DirectSolver s(LinearSolver::Cholmod, o);
+      s.set_groups(first);
+      REQUIRE(s.factorize(a, true));
+      return std::pair{s.factor_nnz(), s.analysis()};
+    };
+    const auto [auto_nnz, auto_analysis] = factor(Ordering::Auto);
+    const auto [amd_nnz, amd_analysis] = factor(Ordering::Amd);
+    const auto [metis_nnz, metis_analysis] = factor(Ordering::Metis);
+    CAPTURE(auto_analysis);
+    CHECK(auto_analysis.find(cat("ordering ", name(c.expect), " (auto)")) == 0);
+    CHECK(auto_nnz == (c.expect == Ordering::Amd ? amd_nnz : metis_nnz));
+    if (c.expect == Ordering::Metis) CHECK(metis_nnz < amd_nnz);
+  }
 }

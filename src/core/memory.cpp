@@ -1,0 +1,74 @@
+#include "cleave/core/memory.hpp"
+
+#include <malloc.h>
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+
+namespace cleave {
+
+void* big_alloc(std::size_t bytes) noexcept {
+  if (bytes < kHugePageBytes) return std::malloc(bytes ? bytes : 1);
+  const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  void* p = std::aligned_alloc(kHugePageBytes, rounded);
+  if (p) madvise(p, rounded, MADV_HUGEPAGE);
+  return p;
+}
+
+void* big_calloc(std::size_t count, std::size_t size) noexcept {
+  if (size && count > static_cast<std::size_t>(-1) / size) return nullptr;
+  const std::size_t bytes = count * size;
+  if (bytes < kHugePageBytes) return std::calloc(count ? count : 1, size ? size : 1);
+  void* p = big_alloc(bytes);
+  if (p) std::memset(p, 0, bytes); // the first touch, which the caller would do anyway
+  return p;
+}
+
+void* big_realloc(void* q, std::size_t bytes) noexcept {
+  if (!q) return big_alloc(bytes);
+  const std::size_t have = malloc_usable_size(q);
+  if (bytes < kHugePageBytes || bytes <= have) return std::realloc(q, bytes ? bytes : 1);
+  void* p = big_alloc(bytes);
+  if (!p) return nullptr;
+  std::memcpy(p, q, std::min(have, bytes));
+  std::free(q);
+  return p;
+}
+
+} // namespace cleave
+
+// The replaceable global allocation functions ([new.delete]), all on big_alloc and std::free.
+// The aligned (std::align_val_t) forms keep libstdc++'s, which also release with std::free.
+#if !defined(__SANITIZE_ADDRESS__)
+namespace {
+void* new_or_throw(std::size_t bytes) {
+  for (;;) {
+    if (void* p = cleave::big_alloc(bytes)) return p;
+    const std::new_handler h = std::get_new_handler();
+    if (!h) throw std::bad_alloc();
+    h();
+  }
+}
+void* new_or_null(std::size_t bytes) noexcept {
+  try {
+    return new_or_throw(bytes);
+  } catch (...) {
+    return nullptr;
+  }
+}
+} // namespace
+
+void* operator new(std::size_t bytes) { return new_or_throw(bytes); }
+void* operator new[](std::size_t bytes) { return new_or_throw(bytes); }
+void* operator new(std::size_t bytes, const std::nothrow_t&) noexcept { return new_or_null(bytes); }
+void* operator new[](std::size_t bytes, const std::nothrow_t&) noexcept { return new_or_null(bytes); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#endif
