@@ -10,18 +10,35 @@
 
 namespace cleave {
 
+bool huge_pages_on() noexcept {
+  static const bool on = [] {
+    const char* v = std::getenv("CLEAVE_HUGE_PAGES");
+    const bool yes = !(v && v[0] == '0' && v[1] == '\0');
+    // Big blocks always get their own mapping, returned to the system when freed. glibc's
+    // default raises this threshold as big blocks are freed and then serves them from the
+    // heap, where the advice would outlive the block and put small blocks on 2 MB pages
+    // (measured: 177 -> 193 bytes per element of a million-element explicit C3D4 model).
+    if (yes) mallopt(M_MMAP_THRESHOLD, static_cast<int>(kHugePageBytes));
+    return yes;
+  }();
+  return on;
+}
+
 void* big_alloc(std::size_t bytes) noexcept {
-  if (bytes < kHugePageBytes) return std::malloc(bytes ? bytes : 1);
-  const std::size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
-  void* p = std::aligned_alloc(kHugePageBytes, rounded);
-  if (p) madvise(p, rounded, MADV_HUGEPAGE);
+  if (bytes < kHugePageBytes || !huge_pages_on()) return std::malloc(bytes ? bytes : 1);
+  // Not rounded up to whole huge pages: the advice covers the block's own 4 kB pages, so the
+  // tail beyond the last whole huge page stays on 4 kB pages instead of wasting up to 2 MB
+  // per block (about 60 MB over the arrays of a million-element explicit model).
+  void* p = nullptr;
+  if (posix_memalign(&p, kHugePageBytes, bytes) != 0) return nullptr;
+  madvise(p, (bytes + 4095) / 4096 * 4096, MADV_HUGEPAGE);
   return p;
 }
 
 void* big_calloc(std::size_t count, std::size_t size) noexcept {
   if (size && count > static_cast<std::size_t>(-1) / size) return nullptr;
   const std::size_t bytes = count * size;
-  if (bytes < kHugePageBytes) return std::calloc(count ? count : 1, size ? size : 1);
+  if (bytes < kHugePageBytes || !huge_pages_on()) return std::calloc(count ? count : 1, size ? size : 1);
   void* p = big_alloc(bytes);
   if (p) std::memset(p, 0, bytes); // the first touch, which the caller would do anyway
   return p;
@@ -30,7 +47,8 @@ void* big_calloc(std::size_t count, std::size_t size) noexcept {
 void* big_realloc(void* q, std::size_t bytes) noexcept {
   if (!q) return big_alloc(bytes);
   const std::size_t have = malloc_usable_size(q);
-  if (bytes < kHugePageBytes || bytes <= have) return std::realloc(q, bytes ? bytes : 1);
+  if (bytes < kHugePageBytes || bytes <= have || !huge_pages_on())
+    return std::realloc(q, bytes ? bytes : 1);
   void* p = big_alloc(bytes);
   if (!p) return nullptr;
   std::memcpy(p, q, std::min(have, bytes));

@@ -2,14 +2,15 @@
 /// Big blocks on transparent huge pages. On the virtual machines cleave is benchmarked on, a
 /// first-touch page fault costs about 10 us, so a 4 kB page costs more to fault in than to fill;
 /// a 108k-equation static run spent 0.5 s of its 4 s in the faults of its own vectors, which
-/// glibc maps in 4 kB pages. Blocks of 2 MB and more are therefore allocated 2 MB aligned,
-/// rounded up to whole 2 MB pages, and advised MADV_HUGEPAGE (THP in "madvise" mode, the
-/// default of most distributions). Where THP is off, the advice does nothing.
+/// glibc maps in 4 kB pages. Blocks of 2 MB and more are therefore allocated 2 MB aligned and
+/// advised MADV_HUGEPAGE (THP in "madvise" mode, the default of most distributions); the
+/// block's whole 2 MB pages then come as huge pages. Where THP is off, nothing changes.
 ///
 /// The global operator new of every program linked with cleave_lib (memory.cpp) and the
 /// allocation functions handed to SuiteSparse both use big_alloc; all of it is released with
 /// std::free. Under AddressSanitizer the replacement is left out, so that its new/delete
-/// checks still work.
+/// checks still work. CLEAVE_HUGE_PAGES=0 in the environment turns all of it off (plain
+/// malloc).
 #pragma once
 #include <cstddef>
 
@@ -18,9 +19,11 @@ namespace cleave {
 /// Blocks from this size on get huge pages.
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 
-/// malloc, but blocks of kHugePageBytes and more are huge-page aligned, rounded and advised.
+/// malloc, but blocks of kHugePageBytes and more are huge-page aligned and advised.
 /// Released with std::free. nullptr on failure (bytes = 0 allocates a minimal block).
 void* big_alloc(std::size_t bytes) noexcept;
+/// False where CLEAVE_HUGE_PAGES=0: then big_alloc is malloc.
+bool huge_pages_on() noexcept;
 /// calloc in the same way.
 void* big_calloc(std::size_t count, std::size_t size) noexcept;
 /// realloc in the same way (a block that grows to kHugePageBytes or more moves to huge pages).
