@@ -3,7 +3,7 @@
 #include <suitesparse/cholmod.h>
 #include <suitesparse/umfpack.h>
 
-#include <sys/mman.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
@@ -313,6 +313,18 @@ GroupGraph group_graph(const SparseMatrix& m, const std::vector<std::int32_t>& f
 
 } // namespace
 
+/// The BLAS that CHOLMOD's supernodal factorisation runs on, for the message file: OpenBLAS
+/// names its kernel set (OPENBLAS_CORETYPE or its own CPU detection) and thread count.
+std::string blas_description() {
+  using Name = char* (*)();
+  using Count = int (*)();
+  const auto core = reinterpret_cast<Name>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  const auto threads = reinterpret_cast<Count>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (!core) return "BLAS not OpenBLAS";
+  const int nt = threads ? threads() : 0;
+  return cat("BLAS OpenBLAS ", core(), " kernels, ", nt, nt == 1 ? " thread" : " threads");
+}
+
 struct DirectSolver::Impl {
   cholmod_common cc{};
   bool cc_started = false;
@@ -436,7 +448,7 @@ struct DirectSolver::Impl {
                    ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups",
                    ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops; ordering and analysis ",
                    fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
-                   " s");
+                   " s; ", blas_description());
     stats_lnz = lnz;
     return f;
   }
