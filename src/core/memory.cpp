@@ -18,7 +18,15 @@ bool huge_pages_on() noexcept {
     // default raises this threshold as big blocks are freed and then serves them from the
     // heap, where the advice would outlive the block and put small blocks on 2 MB pages
     // (measured: 177 -> 193 bytes per element of a million-element explicit C3D4 model).
-    if (yes) mallopt(M_MMAP_THRESHOLD, static_cast<int>(kHugePageBytes));
+    // Fixing that threshold also fixes glibc's heap trim threshold at its 128 kB default,
+    // and a Newton loop that frees and allocates a few MB per iteration would then give the
+    // heap back and fault it in again at every iteration (the static DCB of
+    // bench/run-static-benchmark: 121k -> 16k page faults, 6.4 -> 5.1 s).
+    if (yes) {
+      mallopt(M_MMAP_THRESHOLD, static_cast<int>(kHugePageBytes));
+      mallopt(M_TRIM_THRESHOLD, 64 << 20);
+      mallopt(M_TOP_PAD, 16 << 20);
+    }
     return yes;
   }();
   return on;

@@ -342,9 +342,13 @@ struct DirectSolver::Impl {
     cc_started = true;
     cc.print = 0; // failures are reported through return values
     cc.error_handler = nullptr;
-    // LL' (supernodal) always: a simplicial LDL' would factor indefinite matrices silently,
-    // and "not positive definite" is what sends a softening tangent to UMFPACK.
-    cc.supernodal = CHOLMOD_SUPERNODAL;
+    // Supernodal or simplicial by CHOLMOD's own rule (supernodal where flops / nnz(L) >= 40):
+    // on small 2-D models (a DCB of 6k equations) the supernodal factorisation spends more in
+    // its per-supernode OpenMP regions than in arithmetic. Always LL' in the end
+    // (final_ll): a simplicial LDL' alone would factor an indefinite matrix silently, and
+    // "not positive definite" is what sends a softening tangent to UMFPACK.
+    cc.supernodal = CHOLMOD_AUTO;
+    cc.final_ll = 1;
     umfpack_di_defaults(control);
   }
   ~Impl() {
@@ -486,7 +490,7 @@ struct DirectSolver::Impl {
   /// touch it from one thread. One write per 4 kB page faults it in; CHOLMOD zeroes each
   /// supernode itself. If the allocation fails here, cholmod_factorize tries again.
   void allocate_factor() {
-    if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
+    if (!L->is_super || !cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, L, &cc) || !L->x) return;
     auto* x = static_cast<volatile char*>(L->x);
     const auto bytes = static_cast<std::int64_t>(L->xsize * sizeof(double));
 #pragma omp parallel for schedule(static)
