@@ -452,7 +452,7 @@ struct DirectSolver::Impl {
                    ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups",
                    ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops; ordering and analysis ",
                    fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
-                   " s; ", blas_description());
+                   " s; ", f && f->is_super ? "supernodal" : "simplicial", "; ", blas_description());
     stats_lnz = lnz;
     return f;
   }

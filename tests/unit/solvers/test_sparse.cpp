@@ -311,12 +311,15 @@ TEST_CASE("DirectSolver: every ordering, with and without equation groups, solve
     }
 }
 
-TEST_CASE("DirectSolver: AUTO orders a strip by AMD and a block by METIS, on the fewer flops") {
+TEST_CASE("DirectSolver: AUTO orders a strip by AMD and a block by METIS, on the fewer flops; "
+          "simplicial or supernodal, both fail on an indefinite matrix") {
   struct Case {
     int nx, ny, nz;
     Ordering expect;
+    const char* kind;
   };
-  for (const Case c : {Case{300, 3, 1, Ordering::Amd}, Case{14, 14, 14, Ordering::Metis}}) {
+  for (const Case c : {Case{300, 3, 1, Ordering::Amd, "simplicial"},
+                       Case{14, 14, 14, Ordering::Metis, "supernodal"}}) {
     CAPTURE(c.nz);
     std::vector<std::int32_t> first;
     SparseMatrix a = grid_pattern(c.nx, c.ny, c.nz, first);
@@ -335,5 +338,13 @@ TEST_CASE("DirectSolver: AUTO orders a strip by AMD and a block by METIS, on the
     CHECK(auto_analysis.find(cat("ordering ", name(c.expect), " (auto)")) == 0);
     CHECK(auto_nnz == (c.expect == Ordering::Amd ? amd_nnz : metis_nnz));
     if (c.expect == Ordering::Metis) CHECK(metis_nnz < amd_nnz);
+    CHECK(auto_analysis.find(c.kind) != std::string::npos);
+    // indefinite: one negative pivot deep in the matrix; CHOLMOD must not factor it
+    a.val[static_cast<std::size_t>(a.diag[static_cast<std::size_t>(a.n / 2)])] *= -1.0;
+    DirectSolver s(LinearSolver::Auto);
+    s.set_groups(first);
+    REQUIRE(s.factorize(a, true));
+    CHECK(s.used() == LinearSolver::Umfpack);
+    CHECK(s.reason() == "not positive definite");
   }
 }
