@@ -311,8 +311,6 @@ GroupGraph group_graph(const SparseMatrix& m, const std::vector<std::int32_t>& f
   return G;
 }
 
-} // namespace
-
 /// The BLAS that CHOLMOD's supernodal factorisation runs on, for the message file: OpenBLAS
 /// names its kernel set (OPENBLAS_CORETYPE or its own CPU detection) and thread count.
 std::string blas_description() {
@@ -324,6 +322,8 @@ std::string blas_description() {
   const int nt = threads ? threads() : 0;
   return cat("BLAS OpenBLAS ", core(), " kernels, ", nt, nt == 1 ? " thread" : " threads");
 }
+
+} // namespace
 
 struct DirectSolver::Impl {
   cholmod_common cc{};
