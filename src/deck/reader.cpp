@@ -59,6 +59,16 @@ class Reader {
     const std::string* v = value(c, p);
     return v ? normalize_name(*v) : std::string();
   }
+  /// NAME= of `c` (an error where it is missing) as the key obj.name (upper case; `scoped`:
+  /// qualified by the part or instance being read), obj.display and obj.loc.
+  template <class T> bool take_name(const Card& c, T& obj, bool scoped) {
+    std::string name;
+    if (!required(c, "NAME", name)) return false;
+    obj.name = scoped ? qualify(name) : upper(trim(name));
+    obj.display = scoped ? qualify_display(name) : std::string(trim(name));
+    obj.loc = c.loc;
+    return true;
+  }
   bool required(const Card& c, std::string_view p, std::string& out) {
     const std::string* v = value(c, p);
     if (!v || trim(*v).empty()) {
@@ -785,12 +795,8 @@ void Reader::h_set(const Card& c) {
 }
 
 void Reader::h_surface(const Card& c) {
-  std::string name;
-  if (!required(c, "NAME", name)) return;
   model::Surface s;
-  s.name = qualify(name);
-  s.display = qualify_display(name);
-  s.loc = c.loc;
+  if (!take_name(c, s, true)) return;
   const std::string type = upper_value(c, "TYPE");
   if (type.empty() || type == "ELEMENT") s.kind = model::Surface::Kind::Element;
   else if (type == "NODE") s.kind = model::Surface::Kind::Node;
@@ -831,15 +837,11 @@ void Reader::h_surface(const Card& c) {
 
 // ---------------------------------------------------------------- materials
 void Reader::h_material(const Card& c) {
-  std::string name;
-  if (!required(c, "NAME", name)) return;
   model::Material mat;
-  mat.name = upper(trim(name));
-  mat.display = std::string(trim(name));
-  mat.loc = c.loc;
+  if (!take_name(c, mat, false)) return;
   for (const auto& o : _m.materials)
     if (o.name == mat.name) {
-      _diag.error(c.loc, c.title, cat("material ", name, " is defined twice (first at line ", o.loc.line, ")"));
+      _diag.error(c.loc, c.title, cat("material ", mat.display, " is defined twice (first at line ", o.loc.line, ")"));
       return;
     }
   _m.materials.push_back(std::move(mat));
@@ -988,12 +990,8 @@ void Reader::h_stabilization(const Card& c) {
 }
 
 void Reader::h_orientation(const Card& c) {
-  std::string name;
-  if (!required(c, "NAME", name)) return;
   model::Orientation o;
-  o.name = qualify(name);
-  o.display = qualify_display(name);
-  o.loc = c.loc;
+  if (!take_name(c, o, true)) return;
   const std::string sys = upper_value(c, "SYSTEM");
   o.system = sys.empty() ? "RECTANGULAR" : sys;
   if (o.system != "RECTANGULAR" && o.system != "CYLINDRICAL" && o.system != "SPHERICAL")
@@ -1084,12 +1082,8 @@ void Reader::h_cohesive_section(const Card& c) {
 }
 
 void Reader::h_section_controls(const Card& c) {
-  std::string name;
-  if (!required(c, "NAME", name)) return;
   model::SectionControls sc;
-  sc.name = upper(trim(name));
-  sc.display = std::string(trim(name));
-  sc.loc = c.loc;
+  if (!take_name(c, sc, false)) return;
   std::optional<bool> del;
   if (yes_no(c, "ELEMENT DELETION", true, del)) sc.element_deletion = del;
   double x = 0;
@@ -1112,12 +1106,8 @@ void Reader::h_section_controls(const Card& c) {
 
 // ---------------------------------------------------------------- loads
 void Reader::h_amplitude(const Card& c) {
-  std::string name;
-  if (!required(c, "NAME", name)) return;
   model::Amplitude a;
-  a.name = upper(trim(name));
-  a.display = std::string(trim(name));
-  a.loc = c.loc;
+  if (!take_name(c, a, false)) return;
   const std::string def = upper_value(c, "DEFINITION");
   if (def.empty() || def == "TABULAR") a.definition = model::Amplitude::Definition::Tabular;
   else if (def == "SMOOTH STEP") a.definition = model::Amplitude::Definition::SmoothStep;
@@ -1135,7 +1125,7 @@ void Reader::h_amplitude(const Card& c) {
   const std::string val = upper_value(c, "VALUE");
   if (val == "ABSOLUTE") unhonoured(c.loc, c.title, "VALUE=ABSOLUTE is not honoured (amplitudes are relative)", true);
   for (const auto& o : _m.amplitudes)
-    if (o.name == a.name) _diag.error(c.loc, c.title, cat("amplitude ", name, " is defined twice"));
+    if (o.name == a.name) _diag.error(c.loc, c.title, cat("amplitude ", a.display, " is defined twice"));
   std::vector<SourceLoc> locs;
   std::vector<double> v = numbers(c, &locs);
   std::size_t n = v.size();
