@@ -45,6 +45,11 @@ file(GLOB_RECURSE CLEAVE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c
 list(FILTER CLEAVE_SOURCES EXCLUDE REGEX "/src/app/")
 add_library(cleave_lib STATIC ${CLEAVE_SOURCES})
 target_include_directories(cleave_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# core/memory.cpp replaces the global operator new (big blocks on huge pages), except where a
+# sanitizer or fuzzer runtime brings its own.
+if(NOT CLEAVE_SANITIZE AND NOT CLEAVE_FUZZ)
+  target_compile_definitions(cleave_lib PRIVATE CLEAVE_REPLACE_NEW)
+endif()
 target_link_libraries(cleave_lib PUBLIC cleave_options Eigen3::Eigen
   PRIVATE hdf5::hdf5 SuiteSparse::CHOLMOD SuiteSparse::UMFPACK)
 if(TARGET hdf5::hdf5)

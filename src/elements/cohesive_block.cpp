@@ -1,6 +1,7 @@
 #include "cleave/elements/cohesive_block.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <type_traits>
 
@@ -641,6 +642,7 @@ void CohesiveBlock::tangent(std::span<const double> u, bool nlgeom, double dt, s
   const auto e0 = static_cast<std::size_t>(first);
   const std::size_t ne = count < 0 ? n - e0 : static_cast<std::size_t>(count);
   const int nd = _npe * _dim;
+  assert(first >= 0 && e0 + ne <= n && ke.size() >= ne * static_cast<std::size_t>(nd * nd));
   const laws::CohesiveLaw& law = _viscous ? _law : _law_inviscid;
   std::fill_n(ke.begin(), ne * static_cast<std::size_t>(nd * nd), 0.0);
   for (std::size_t e = e0; e < e0 + ne; ++e) {

@@ -1,6 +1,7 @@
 #include "cleave/elements/solid_block.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numeric>
 
@@ -669,6 +670,7 @@ void SolidBlock::tangent(std::span<const double> u, bool nlgeom, std::span<doubl
   const auto n = static_cast<std::size_t>(_n);
   const auto e0 = static_cast<std::size_t>(first);
   const auto ne = count < 0 ? n - e0 : static_cast<std::size_t>(count);
+  assert(first >= 0 && e0 + ne <= n && ke.size() >= ne * static_cast<std::size_t>(_npe * _dim * _npe * _dim));
   const int d = _dim, npe = _npe, nd = npe * d, nv = d == 2 ? 3 : 6;
   const auto ud = static_cast<std::size_t>(d);
   const std::size_t stride = static_cast<std::size_t>(nd * nd);

@@ -255,7 +255,7 @@ void use_huge_pages() {
     SuiteSparse_config.malloc_func = big_alloc;
     SuiteSparse_config.calloc_func = big_calloc;
     SuiteSparse_config.realloc_func = big_realloc;
-    SuiteSparse_config.free_func = std::free;
+    SuiteSparse_config.free_func = big_free;
   });
 }
 
@@ -447,12 +447,13 @@ struct DirectSolver::Impl {
       cc.method[0].ordering = CHOLMOD_GIVEN;
       f = cholmod_analyze_p(&s, perm.data(), nullptr, 0, &cc);
     }
+    if (!f) return nullptr; // the caller reports the failure; no analysis to describe
     const double lnz = cc.lnz, fl = cc.fl;
     analysis = cat("ordering ", name(used), ord == Ordering::Auto ? " (auto)" : "", " on ", ng,
                    ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups",
                    ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops; ordering and analysis ",
                    fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
-                   " s; ", f && f->is_super ? "supernodal" : "simplicial", "; ", blas_description());
+                   " s; ", f->is_super ? "supernodal" : "simplicial", "; ", blas_description());
     stats_lnz = lnz;
     return f;
   }
@@ -470,7 +471,7 @@ struct DirectSolver::Impl {
       allocate_factor();
     }
     {
-      SerialOpenMP serial;
+      [[maybe_unused]] SerialOpenMP serial;
       cholmod_factorize(&s, L, &cc);
     }
     if (cc.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
@@ -505,11 +506,19 @@ struct DirectSolver::Impl {
   /// factorisation took 3.3 s (1 thread) and 2.4 s (2 BLAS threads) with those regions, 2.5 s
   /// and 1.8 s with them serial. This guard makes every OpenMP region opened while it lives
   /// run on one thread (max-active-levels 0); the BLAS keeps its own threads.
+  /// max-active-levels is one setting for the whole process in libgomp: the guard is for a
+  /// factorisation called from one host thread outside parallel regions (as the static step
+  /// calls it); inside a parallel region it changes nothing.
   struct SerialOpenMP {
 #ifdef _OPENMP
+    bool active = !omp_in_parallel();
     int levels = omp_get_max_active_levels();
-    SerialOpenMP() { omp_set_max_active_levels(0); }
-    ~SerialOpenMP() { omp_set_max_active_levels(levels); }
+    SerialOpenMP() {
+      if (active) omp_set_max_active_levels(0);
+    }
+    ~SerialOpenMP() {
+      if (active) omp_set_max_active_levels(levels);
+    }
 #endif
   };
 

@@ -1,6 +1,7 @@
-// core/memory: big blocks come 2 MB aligned (so their whole 2 MB pages can be huge pages),
-// small ones from malloc; calloc zeroes, realloc keeps the contents across the threshold,
-// and every block is released with std::free. The global operator new uses the same path.
+// core/memory: big blocks are mappings of their own (2 MB aligned, a 64-byte header, so the
+// caller's bytes start 64-byte aligned), small ones come from malloc; calloc zeroes, realloc
+// keeps the contents across the threshold in both directions, big_free releases both kinds.
+// The global operator new uses the same path where the build replaces it.
 #include <doctest/doctest.h>
 
 #include <cstdint>
@@ -13,62 +14,104 @@
 using namespace cleave;
 
 namespace {
-bool huge_aligned(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % kHugePageBytes == 0; }
+bool aligned64(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % 64 == 0; }
+bool filled(const unsigned char* p, std::size_t n, int from = 0) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (p[i] != static_cast<unsigned char>((i + static_cast<std::size_t>(from)) % 251)) return false;
+  return true;
+}
+void fill(unsigned char* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    p[i] = static_cast<unsigned char>(i % 251);
+}
 } // namespace
 
-TEST_CASE("big_alloc, big_calloc, big_realloc: big blocks huge-page aligned, contents kept") {
+TEST_CASE("big_alloc, big_calloc, big_realloc, big_free: own mappings for big blocks, contents kept") {
   if (!huge_pages_on()) {
     MESSAGE("CLEAVE_HUGE_PAGES=0: big blocks are plain malloc, nothing to check");
     return;
   }
   void* small = big_alloc(1000);
   REQUIRE(small);
-  std::free(small);
+  CHECK_FALSE(is_big_block(small));
+  big_free(small);
+  big_free(nullptr);
+  // a malloc'd pointer at the offset a big block would have is still told apart
+  for (int k = 0; k < 64; ++k) {
+    void* q = std::malloc(48);
+    CHECK_FALSE(is_big_block(q));
+    big_free(q);
+  }
 
   const std::size_t big = 3 * kHugePageBytes + 123;
   auto* a = static_cast<unsigned char*>(big_alloc(big));
   REQUIRE(a);
-  CHECK(huge_aligned(a));
+  CHECK(is_big_block(a));
+  CHECK(aligned64(a));
   std::memset(a, 7, big);
-  std::free(a);
+  big_free(a);
 
   auto* z = static_cast<unsigned char*>(big_calloc(big, 1));
   REQUIRE(z);
-  CHECK(huge_aligned(z));
+  CHECK(is_big_block(z));
   bool zero = true;
   for (std::size_t i = 0; i < big; i += 4093)
     zero = zero && z[i] == 0;
   CHECK(zero);
-  std::free(z);
+  big_free(z);
+  void* none = big_calloc(0, 5 * kHugePageBytes);
+  CHECK(none);
+  big_free(none);
+  CHECK(big_calloc(static_cast<std::size_t>(-1) / 2, 4) == nullptr); // count * size overflows
 
-  // grows from malloc's range into a huge-page block, then shrinks in place
+  // malloc's range -> a big block -> a bigger one -> back to malloc's range
   auto* r = static_cast<unsigned char*>(big_realloc(nullptr, 5000));
   REQUIRE(r);
-  for (int i = 0; i < 5000; ++i)
-    r[i] = static_cast<unsigned char>(i % 251);
+  fill(r, 5000);
   r = static_cast<unsigned char*>(big_realloc(r, big));
   REQUIRE(r);
-  CHECK(huge_aligned(r));
-  bool kept = true;
-  for (int i = 0; i < 5000; ++i)
-    kept = kept && r[i] == static_cast<unsigned char>(i % 251);
-  CHECK(kept);
+  CHECK(is_big_block(r));
+  CHECK(filled(r, 5000));
+  fill(r, big);
+  auto* same = static_cast<unsigned char*>(big_realloc(r, big - 100)); // fits its mapping
+  CHECK(same == r);
+  r = static_cast<unsigned char*>(big_realloc(same, 2 * big));
+  REQUIRE(r);
+  CHECK(filled(r, big - 100));
   r = static_cast<unsigned char*>(big_realloc(r, 100));
   REQUIRE(r);
-  CHECK(r[99] == static_cast<unsigned char>(99 % 251));
-  std::free(r);
-
-  CHECK(big_calloc(static_cast<std::size_t>(-1) / 2, 4) == nullptr); // count * size overflows
+  CHECK_FALSE(is_big_block(r));
+  CHECK(filled(r, 100));
+  big_free(r);
 }
 
-TEST_CASE("operator new: a big vector is huge-page aligned (not under AddressSanitizer)") {
-#if defined(__SANITIZE_ADDRESS__)
-  MESSAGE("AddressSanitizer build: the global operator new is ASan's");
-#else
+TEST_CASE("big_free keeps small big blocks for reuse; big_calloc clears a reused one") {
   if (!huge_pages_on()) return;
+  const std::size_t n = 3 * kHugePageBytes / 2;
+  auto* a = static_cast<unsigned char*>(big_alloc(n));
+  REQUIRE(a);
+  std::memset(a, 5, n);
+  big_free(a);
+  auto* b = static_cast<unsigned char*>(big_calloc(n, 1));
+  REQUIRE(b);
+  CHECK(b == a); // the kept mapping, not a new one
+  bool zero = true;
+  for (std::size_t i = 0; i < n; i += 997)
+    zero = zero && b[i] == 0;
+  CHECK(zero);
+  big_free(b);
+}
+
+TEST_CASE("operator new: a big vector is a big block where the build replaces operator new") {
+  if (!global_new_replaced() || !huge_pages_on()) {
+    MESSAGE("operator new is not replaced in this build (sanitizers), or CLEAVE_HUGE_PAGES=0");
+    return;
+  }
   std::vector<double> v(kHugePageBytes / sizeof(double) + 1, 1.0);
-  CHECK(huge_aligned(v.data()));
+  CHECK(is_big_block(v.data()));
+  v.resize(4 * v.size(), 2.0); // reallocation through operator new and delete
+  CHECK(v.front() == 1.0);
+  CHECK(v.back() == 2.0);
   std::vector<double> w(10, 2.0);
-  CHECK(w[9] == 2.0);
-#endif
+  CHECK_FALSE(is_big_block(w.data()));
 }
