@@ -30,10 +30,22 @@ struct Header {
 
 // The header of p if p is a big block, else nullptr. A pointer at offset 64 of a 2 MB
 // boundary has its header in the same 4 kB page, which is mapped because p is: reading it
-// is safe for any pointer malloc returned, and magic + address tell the two apart.
-Header* header_of(const void* p) noexcept {
+// is safe for any pointer malloc returned, and magic + address tell the two apart. For a
+// malloc'd pointer that read lands in malloc's own bookkeeping, outside the block, so it is
+// exempt from AddressSanitizer; under Valgrind, CLEAVE_HUGE_PAGES=0 leaves it out.
+#if defined(__SANITIZE_ADDRESS__)
+#define CLEAVE_NO_ASAN __attribute__((no_sanitize_address))
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CLEAVE_NO_ASAN __attribute__((no_sanitize_address))
+#endif
+#endif
+#ifndef CLEAVE_NO_ASAN
+#define CLEAVE_NO_ASAN
+#endif
+CLEAVE_NO_ASAN Header* header_of(const void* p) noexcept {
   const auto a = reinterpret_cast<std::uintptr_t>(p);
-  if (!p || (a & (kHugePageBytes - 1)) != kHeader) return nullptr;
+  if (!p || (a & (kHugePageBytes - 1)) != kHeader || !huge_pages_on()) return nullptr;
   auto* h = reinterpret_cast<Header*>(a - kHeader);
   return h->magic == kMagic && h->self == a - kHeader ? h : nullptr;
 }
