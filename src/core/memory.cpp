@@ -50,11 +50,10 @@ CLEAVE_NO_ASAN Header* header_of(const void* p) noexcept {
   return h->magic == kMagic && h->self == a - kHeader ? h : nullptr;
 }
 
-std::size_t big_capacity(const Header* h) noexcept { return h->map_bytes - kHeader; }
-
 // Freed big blocks of up to 8 MB are kept for reuse, 24 MB and 8 blocks at most: the
 // solvers' workspaces come and go with every factorisation (UMFPACK's numeric object of a
-// 6k-equation DCB is a few MB), and a fresh mapping is faulted in again each time.
+// 6k-equation DCB is a few MB), and a fresh mapping is faulted in again each time (that
+// DCB: 112k page faults without the cache, 4.7k with it).
 constexpr std::size_t kKeepBlock = std::size_t{8} << 20, kKeepTotal = std::size_t{24} << 20;
 constexpr int kKeepCount = 8;
 std::mutex keep_mutex;
@@ -134,11 +133,11 @@ bool huge_pages_on() noexcept {
     const bool yes = !(v && v[0] == '0' && v[1] == '\0');
     // glibc's heap, which keeps the blocks under 2 MB: by default it maps blocks of 128 kB
     // and more one by one, raises that threshold as they are freed, and gives the heap's top
-    // back to the system beyond twice that. A Newton loop that frees and allocates a few
-    // hundred kB to a few MB per iteration then faults its workspaces in again at every
-    // iteration: the static DCB of bench/run-static-benchmark took 121k page faults and
-    // 8.4 s, 16k and 5.1 s with the heap kept (blocks under 2 MB from the heap, the top
-    // trimmed beyond 64 MB, grown 16 MB at a time).
+    // back to the system beyond twice that, so a Newton loop that frees and allocates a few
+    // hundred kB per iteration faults them in again. Kept instead (blocks under 2 MB from
+    // the heap, the top trimmed beyond 64 MB, grown 16 MB at a time): with the big-block
+    // cache above in place, the static DCB of bench/run-static-benchmark takes 4.7k page
+    // faults instead of 13.9k (5.23 s instead of 5.32 s).
     if (yes) {
       mallopt(M_MMAP_THRESHOLD, static_cast<int>(kHugePageBytes));
       mallopt(M_TRIM_THRESHOLD, 64 << 20);
@@ -169,7 +168,7 @@ void* big_calloc(std::size_t count, std::size_t size) noexcept {
 void* big_realloc(void* q, std::size_t bytes) noexcept {
   if (!q) return big_alloc(bytes);
   const Header* h = header_of(q);
-  const std::size_t have = h ? big_capacity(h) : malloc_usable_size(q);
+  const std::size_t have = h ? h->map_bytes - kHeader : malloc_usable_size(q);
   if (!h && (bytes < kHugePageBytes || !huge_pages_on())) return std::realloc(q, bytes ? bytes : 1);
   if (h && bytes <= have && bytes >= kHugePageBytes) return q; // still fits its mapping
   void* p = big_alloc(bytes);

@@ -367,15 +367,23 @@ struct DirectSolver::Impl {
   cholmod_factor* analyze(cholmod_sparse& s, const SparseMatrix& m, Ordering ord,
                           std::string& analysis) {
     const auto t0 = std::chrono::steady_clock::now();
+    // `analysis` for the factor f of the ordering named `ordering`; f = nullptr: failed
+    auto described = [&](cholmod_factor* f, const std::string& ordering) {
+      if (!f) return f; // the caller reports the failure; no analysis to describe
+      analysis = cat("ordering ", ordering, ": nnz(L) ", fmt_g(cc.lnz), ", ", fmt_g(cc.fl),
+                     " flops; ordering and analysis ",
+                     fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
+                     " s; ", f->is_super ? "supernodal" : "simplicial", "; ", blas_description());
+      stats_lnz = cc.lnz;
+      return f;
+    };
     if (ord == Ordering::Cholmod) {
       cc.nmethods = 0;
       cholmod_factor* f = cholmod_analyze(&s, &cc);
       static const char* names[] = {"given", "AMD", "METIS", "NESDIS"};
       const int o = f ? f->ordering : -1;
-      analysis = cat("ordering CHOLMOD default (chose ", o >= 1 && o <= 4 ? names[o - 1] : "?",
-                     ", equation graph): nnz(L) ", fmt_g(cc.lnz), ", ", fmt_g(cc.fl), " flops");
-      stats_lnz = cc.lnz;
-      return f;
+      return described(f, cat("CHOLMOD default (chose ", o >= 1 && o <= 4 ? names[o - 1] : "?",
+                              ", equation graph)"));
     }
     if (first.empty() || first.back() != m.n) { // no groups: one per equation
       first.resize(static_cast<std::size_t>(m.n) + 1);
@@ -447,15 +455,8 @@ struct DirectSolver::Impl {
       cc.method[0].ordering = CHOLMOD_GIVEN;
       f = cholmod_analyze_p(&s, perm.data(), nullptr, 0, &cc);
     }
-    if (!f) return nullptr; // the caller reports the failure; no analysis to describe
-    const double lnz = cc.lnz, fl = cc.fl;
-    analysis = cat("ordering ", name(used), ord == Ordering::Auto ? " (auto)" : "", " on ", ng,
-                   ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups",
-                   ": nnz(L) ", fmt_g(lnz), ", ", fmt_g(fl), " flops; ordering and analysis ",
-                   fmt_g(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3),
-                   " s; ", f->is_super ? "supernodal" : "simplicial", "; ", blas_description());
-    stats_lnz = lnz;
-    return f;
+    return described(f, cat(name(used), ord == Ordering::Auto ? " (auto)" : "", " on ", ng,
+                            ng == static_cast<std::size_t>(m.n) ? " equations" : " equation groups"));
   }
 
   bool cholesky(const SparseMatrix& m, Ordering ord, std::string& err, std::string& analysis,
