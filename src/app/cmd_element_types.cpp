@@ -41,6 +41,7 @@ const char* integration_name(model::Integration i) {
   case model::Integration::Full: return "full, averaged dilatation";
   case model::Integration::Reduced: return "reduced, hourglass stiffness";
   case model::Integration::Incompatible: return "full, incompatible modes";
+  case model::Integration::Gauss: return "full Gauss, no averaging";
   case model::Integration::None: break;
   }
   return "";

@@ -586,11 +586,16 @@ void Resolver::geometry() {
           why = g.shape == model::Shape::Hexahedron
                     ? cat("inverted: signed volume ", fmt_g(V),
                           " < 0 (nodes 5-8 are on the wrong side of face 1-2-3-4)")
+                : g.shape == model::Shape::Wedge
+                    ? cat("inverted: signed volume ", fmt_g(V),
+                          " < 0 (nodes 4-6 are on the wrong side of face 1-2-3)")
                     : cat("inverted: signed volume ", fmt_g(V),
                           " < 0 (node 4 is on the wrong side of face 1-2-3)");
         else if (const double r = model::gauss_jacobian_ratio(b.type, xs); !(r > 0))
-          why = cat("negative Jacobian: det J at an integration point is ", fmt_g(r),
-                    " times its mean (a folded brick, or nodes not in Abaqus's order)");
+          why =
+              cat("negative Jacobian: det J at an integration point is ", fmt_g(r),
+                  " times its mean (a folded ", g.shape == model::Shape::Wedge ? "wedge" : "brick",
+                  ", or nodes not in Abaqus's order)");
         else if (const double rc = model::corner_jacobian_ratio(b.type, xs); !(rc > 0))
           distorted(cat("det J at a corner is ", fmt_g(rc), " times its mean (a folded corner)"));
       } else if (g.dimension == 2) {

@@ -106,12 +106,32 @@ T point_response(const T (&H)[3][3], const double* C, bool nlgeom, T (&P)[3][3],
 /// Full integration with the volume change averaged over the element (selectively reduced
 /// integration, B-bar; under NLGEOM F-bar: F = (Jbar/J)^(1/DIM) F at every point, Jbar the
 /// element's volume ratio). In 2-D the in-plane dilatation is averaged, as Abaqus does.
-/// Adds the internal force to `f`, returns the strain energy; `*inverted` is set when det F
-/// <= 0 at a point.
+/// `average` false: plain Gauss integration (C3D6). Adds the internal force to `f`, returns
+/// the strain energy; `*inverted` is set when det F <= 0 at a point.
 template <class T, int DIM, int NPE, int NQ>
-T full_force(const double* G, const double* w, const double* bm, double V0, const T* u,
-             const double* C, bool nlgeom, T* f, bool* inverted) {
+T full_force(const double* G, const double* w, const double* bm, double V0, bool average,
+             const T* u, const double* C, bool nlgeom, T* f, bool* inverted) {
   T energy = 0.0;
+  if (!average) {
+    for (int q = 0; q < NQ; ++q) {
+      const double* g = G + q * NPE * DIM;
+      T H[3][3] = {};
+      for (int a = 0; a < NPE; ++a)
+        for (int i = 0; i < DIM; ++i)
+          for (int j = 0; j < DIM; ++j)
+            H[i][j] += u[a * DIM + i] * g[a * DIM + j];
+      T P[3][3] = {};
+      energy += 0.5 * w[q] * point_response<T, DIM>(H, C, nlgeom, P, inverted);
+      for (int a = 0; a < NPE; ++a)
+        for (int i = 0; i < DIM; ++i) {
+          T acc = 0.0;
+          for (int j = 0; j < DIM; ++j)
+            acc += P[i][j] * g[a * DIM + j];
+          f[a * DIM + i] += w[q] * acc;
+        }
+    }
+    return energy;
+  }
   if (!nlgeom) {
     T thb = 0.0; // mean dilatation
     for (int a = 0; a < NPE; ++a)

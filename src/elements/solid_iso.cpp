@@ -1,5 +1,5 @@
 // The isoparametric solids of SolidBlock (CPS4, CPE4, CPS4R, CPE4R, CPS4I, CPE4I, C3D8, C3D8R,
-// C3D8I): set-up, lumped mass, stable increment, internal force, tangent and output. The
+// C3D8I, C3D6): set-up, lumped mass, stable increment, internal force, tangent and output. The
 // per-element mathematics is in iso_element.hpp; docs/theory/elements.md has the equations.
 //
 // Layout: element-major (`_gq[((e*nq + q)*npe + a)*dim + j]`, `_bm[(e*npe + a)*dim + j]`,
@@ -45,7 +45,8 @@ void SolidBlock::iso_setup(const double* x) {
   const auto n = static_cast<std::size_t>(_n);
   const int d = _dim, npe = _npe;
   _incompatible = g.integration == model::Integration::Incompatible;
-  const bool full = g.integration == model::Integration::Full || _incompatible; // all points
+  _average = g.integration == model::Integration::Full;
+  const bool full = _average || _incompatible || g.integration == model::Integration::Gauss;
   std::array<std::array<double, 3>, 8> xi;
   std::array<double, 8> wg;
   const int ng = model::gauss_points(g.shape, xi, wg);
@@ -115,8 +116,6 @@ void SolidBlock::iso_setup(const double* x) {
           bm[a * d + i] += w * gx[a][i];
           gsum += w * gx[a][i] * gx[a][i];
         }
-      for (int a = 0; a < npe; ++a)
-        share[a] += w * N[a];
       if (full) {
         double* gq = &_gq[(e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q)) * nd];
         for (int a = 0; a < npe; ++a)
@@ -130,6 +129,23 @@ void SolidBlock::iso_setup(const double* x) {
             for (int j = 0; j < d; ++j)
               gt[k * d + j] = (dj != 0.0 ? j0 / dj : 0.0) * R0[j][k] * (-2.0 * xq[k]);
         }
+      }
+    }
+    { // the mass shares (1/V) integral N_a dV
+      std::array<std::array<double, 3>, 8> xm;
+      std::array<double, 8> wm;
+      const int nm = model::mass_points(g.shape, xm, wm);
+      for (int q = 0; q < nm; ++q) {
+        double N[8], dN[8][3];
+        model::iso_shape(g.shape, xm[static_cast<std::size_t>(q)].data(), N, dN);
+        double J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, d == 2 ? 1.0 : 0.0}};
+        for (int a = 0; a < npe; ++a)
+          for (int i = 0; i < d; ++i)
+            for (int j = 0; j < d; ++j)
+              J[i][j] += X[a][i] * dN[a][j];
+        const double w = wm[static_cast<std::size_t>(q)] * iso::det<double, 3>(J) * _thickness;
+        for (int a = 0; a < npe; ++a)
+          share[a] += w * N[a];
       }
     }
     if (!(minj > 0.0) && _bad < 0) _bad = static_cast<std::int32_t>(e);
@@ -354,7 +370,7 @@ SolidSums SolidBlock::iso_force(std::span<const double> u, std::span<const doubl
                                                             _k.c.data(), nlgeom, fe, fa, &inv);
       } else if constexpr (NQ > 1)
         se += iso::full_force<double, DIM, NPE, NQ>(&_gq[e * NQ * ND], &_wq[e * NQ], bm, _vol[e],
-                                                    ue, _k.c.data(), nlgeom, fe, &inv);
+                                                    _average, ue, _k.c.data(), nlgeom, fe, &inv);
       else {
         const double* gam = &_gam[e * NH * NPE];
         se += iso::reduced_force<double, DIM, NPE, NH>(bm, _vol[e], gam, _khg[e] * kw, ue,
@@ -456,6 +472,7 @@ SolidSums SolidBlock::iso_force_any(std::span<const double> u, std::span<const d
                    : iso_force<2, 4, 1, false>(u, v, nlgeom, b1, b2, f);
   }
   if (_incompatible) return iso_force<3, 8, 8, true>(u, v, nlgeom, b1, b2, f);
+  if (_npe == 6) return iso_force<3, 6, 2, false>(u, v, nlgeom, b1, b2, f);
   return _nq > 1 ? iso_force<3, 8, 8, false>(u, v, nlgeom, b1, b2, f)
                  : iso_force<3, 8, 1, false>(u, v, nlgeom, b1, b2, f);
 }
@@ -484,8 +501,8 @@ void SolidBlock::iso_tangent(std::span<const double> u, bool nlgeom, std::span<d
     bool inv = false;
     const double* bm = &_bm[e * ND];
     if constexpr (NQ > 1) {
-      (void)iso::full_force<D, DIM, NPE, NQ>(&_gq[e * NQ * ND], &_wq[e * NQ], bm, _vol[e], ue,
-                                             _k.c.data(), nlgeom, fe, &inv);
+      (void)iso::full_force<D, DIM, NPE, NQ>(&_gq[e * NQ * ND], &_wq[e * NQ], bm, _vol[e], _average,
+                                             ue, _k.c.data(), nlgeom, fe, &inv);
     } else {
       D hg = 0.0;
       (void)iso::reduced_force<D, DIM, NPE, NH>(bm, _vol[e], &_gam[e * NH * NPE], _khg[e], ue,
@@ -570,6 +587,8 @@ void SolidBlock::iso_tangent_any(std::span<const double> u, bool nlgeom, std::sp
       iso_tangent<2, 4, 1, false>(u, nlgeom, ke, first, count);
   } else if (_incompatible) {
     iso_tangent<3, 8, 8, true>(u, nlgeom, ke, first, count);
+  } else if (_npe == 6) {
+    iso_tangent<3, 6, 2, false>(u, nlgeom, ke, first, count);
   } else if (_nq > 1) {
     iso_tangent<3, 8, 8, false>(u, nlgeom, ke, first, count);
   } else {
@@ -692,8 +711,7 @@ void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<do
         }
       double E[3][3] = {};
       if (nlgeom) {
-        const double alpha =
-            nq > 1 && !_incompatible && Jq[q] > 0.0 ? std::pow(Jbar / Jq[q], 1.0 / d) : 1.0;
+        const double alpha = _average && Jq[q] > 0.0 ? std::pow(Jbar / Jq[q], 1.0 / d) : 1.0;
         for (int i = 0; i < d; ++i)
           for (int j = 0; j < d; ++j)
             F[i][j] *= alpha;
@@ -711,7 +729,7 @@ void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<do
         for (int i = 0; i < d; ++i)
           for (int j = 0; j < d; ++j)
             E[i][j] = 0.5 * (H[i][j] + H[j][i]);
-        if (nq > 1 && !_incompatible)
+        if (_average)
           for (int i = 0; i < d; ++i)
             E[i][i] += (thb - th) / d;
       }

@@ -58,7 +58,23 @@ double measure_from_jacobian(ElementType t, double det_j) {
 }
 
 void iso_shape(Shape s, const double* xi, double* N, double (*dN)[3]) {
-  CLEAVE_ASSERT(s == Shape::Quadrilateral || s == Shape::Hexahedron, "iso_shape: no such shape");
+  CLEAVE_ASSERT(s == Shape::Quadrilateral || s == Shape::Hexahedron || s == Shape::Wedge,
+                "iso_shape: no such shape");
+  if (s == Shape::Wedge) {
+    const double L[3] = {1.0 - xi[0] - xi[1], xi[0], xi[1]};
+    const double dL[3][2] = {{-1.0, -1.0}, {1.0, 0.0}, {0.0, 1.0}};
+    for (int a = 0; a < 6; ++a) {
+      const int t = a % 3;
+      const double z = a < 3 ? -1.0 : 1.0, fz = 0.5 * (1.0 + z * xi[2]);
+      if (N) N[a] = L[t] * fz;
+      if (dN) {
+        dN[a][0] = dL[t][0] * fz;
+        dN[a][1] = dL[t][1] * fz;
+        dN[a][2] = 0.5 * z * L[t];
+      }
+    }
+    return;
+  }
   const int npe = s == Shape::Quadrilateral ? 4 : 8, dim = s == Shape::Quadrilateral ? 2 : 3;
   for (int a = 0; a < npe; ++a) {
     const auto& c = kCorners[static_cast<std::size_t>(a)];
@@ -77,8 +93,15 @@ void iso_shape(Shape s, const double* xi, double* N, double (*dN)[3]) {
 }
 
 int gauss_points(Shape s, std::array<std::array<double, 3>, 8>& xi, std::array<double, 8>& w) {
-  const int dim = s == Shape::Quadrilateral ? 2 : 3, n = dim == 2 ? 4 : 8;
   const double g = 1.0 / std::sqrt(3.0);
+  if (s == Shape::Wedge) {
+    for (int q = 0; q < 2; ++q) {
+      xi[static_cast<std::size_t>(q)] = {1.0 / 3.0, 1.0 / 3.0, q == 0 ? -g : g};
+      w[static_cast<std::size_t>(q)] = 0.5;
+    }
+    return 2;
+  }
+  const int dim = s == Shape::Quadrilateral ? 2 : 3, n = dim == 2 ? 4 : 8;
   for (int q = 0; q < n; ++q) {
     const auto& c = kCorners[static_cast<std::size_t>(q)]; // the points in the nodes' order
     for (std::size_t j = 0; j < 3; ++j)
@@ -88,10 +111,21 @@ int gauss_points(Shape s, std::array<std::array<double, 3>, 8>& xi, std::array<d
   return n;
 }
 
+int mass_points(Shape s, std::array<std::array<double, 3>, 8>& xi, std::array<double, 8>& w) {
+  if (s != Shape::Wedge) return gauss_points(s, xi, w);
+  const double g = 1.0 / std::sqrt(3.0);
+  const double t[3][2] = {{1.0 / 6.0, 1.0 / 6.0}, {2.0 / 3.0, 1.0 / 6.0}, {1.0 / 6.0, 2.0 / 3.0}};
+  for (int q = 0; q < 6; ++q) {
+    xi[static_cast<std::size_t>(q)] = {t[q % 3][0], t[q % 3][1], q < 3 ? -g : g};
+    w[static_cast<std::size_t>(q)] = 1.0 / 6.0;
+  }
+  return 6;
+}
+
 namespace {
 /// det of d x / d xi of an isoparametric solid at reference point xi.
 double iso_det_j(const ElementGeometry& g, NodeCoords x, const double* xi) {
-  double dN[8][3];
+  double dN[max_nodes][3];
   iso_shape(g.shape, xi, nullptr, dN);
   double J[3][3] = {};
   for (int a = 0; a < g.n_nodes; ++a)
@@ -112,7 +146,8 @@ double solid_measure(ElementType t, NodeCoords x) {
     return measure_from_jacobian(t, simplex_jacobian(t, x, J));
   }
   CLEAVE_ASSERT(g.kind == ElementKind::Solid, "solid_measure on ", g.name);
-  // 2x2(x2) Gauss integrates det J of a bilinear or trilinear map exactly.
+  // 2x2(x2) Gauss integrates det J of a bilinear or trilinear map exactly, the wedge's two
+  // points det J linear in (xi, eta) and quadratic in zeta.
   std::array<std::array<double, 3>, 8> xi;
   std::array<double, 8> w;
   const int nq = gauss_points(g.shape, xi, w);
@@ -125,10 +160,10 @@ double solid_measure(ElementType t, NodeCoords x) {
 double corner_jacobian_ratio(ElementType t, NodeCoords x) {
   const ElementGeometry& g = geometry(t);
   if (is_simplex_solid(g) || g.kind != ElementKind::Solid) return 1.0;
-  const double mean = solid_measure(t, x) / (g.dimension == 2 ? 4.0 : 8.0);
+  const double mean = solid_measure(t, x) / reference_measure(g.shape);
   double lo = HUGE_VAL;
   for (int a = 0; a < g.n_nodes; ++a)
-    lo = std::min(lo, iso_det_j(g, x, kCorners[static_cast<std::size_t>(a)].data()));
+    lo = std::min(lo, iso_det_j(g, x, reference_node(g.shape, a).data()));
   return mean != 0.0 ? lo / std::fabs(mean) : 0.0;
 }
 
@@ -138,7 +173,7 @@ double gauss_jacobian_ratio(ElementType t, NodeCoords x) {
   std::array<std::array<double, 3>, 8> xi;
   std::array<double, 8> w;
   const int nq = gauss_points(g.shape, xi, w);
-  const double mean = solid_measure(t, x) / (g.dimension == 2 ? 4.0 : 8.0);
+  const double mean = solid_measure(t, x) / reference_measure(g.shape);
   double lo = HUGE_VAL;
   for (int q = 0; q < nq; ++q)
     lo = std::min(lo, iso_det_j(g, x, xi[static_cast<std::size_t>(q)].data()));

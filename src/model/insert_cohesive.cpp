@@ -13,7 +13,8 @@ namespace {
 constexpr const char* kWhat = "insert_cohesive";
 
 /// One face of one solid: the sorted node indices packed as the key, and id = solid*nf + face.
-/// Edges and triangles (2 or 3 nodes) fit 16 bytes; quadrilaterals (bricks) take QuadHalfFace.
+/// Edges and triangles (2 or 3 nodes) fit 16 bytes; meshes with quadrilateral faces (bricks,
+/// wedges) take QuadHalfFace, where a triangle's fourth key is kNoNode (never a quadrilateral's).
 struct HalfFace {
   std::uint64_t k1; ///< (smallest << 32) | second (2-D: smallest, largest)
   std::uint32_t k2; ///< largest (triangle), 0 for an edge
@@ -28,13 +29,14 @@ struct HalfFace {
   }
 };
 static_assert(sizeof(HalfFace) == 16);
+constexpr std::uint32_t kNoNode = 0xffffffffu;
 struct QuadHalfFace {
   std::uint64_t k1; ///< (smallest << 32) | second
-  std::uint64_t k2; ///< (third << 32) | largest
+  std::uint64_t k2; ///< (third << 32) | largest, or kNoNode for a triangle
   std::int32_t id;
-  void set(const std::array<std::uint32_t, 4>& k, int) {
+  void set(const std::array<std::uint32_t, 4>& k, int n) {
     k1 = (std::uint64_t{k[0]} << 32) | k[1];
-    k2 = (std::uint64_t{k[2]} << 32) | k[3];
+    k2 = (std::uint64_t{k[2]} << 32) | (n == 4 ? k[3] : kNoNode);
   }
   bool same_nodes(const QuadHalfFace& o) const { return k1 == o.k1 && k2 == o.k2; }
   bool operator<(const QuadHalfFace& o) const {
@@ -158,8 +160,18 @@ private:
   void add_cohesive_block();
   void follow_copies();
 
-  /// Local node i of face f of the solids.
-  int face_corner(int f, int i) const { return _solid->faces[static_cast<std::size_t>(f)][i]; }
+  const ElementGeometry& solid_geometry(std::int64_t s) const {
+    return geometry(_types[_type_of[static_cast<std::size_t>(s)]]);
+  }
+  /// Corner (index into _conn) of local node i of face f of solid s.
+  std::int32_t face_corner(std::int64_t s, int f, int i) const {
+    return _first[static_cast<std::size_t>(s)] +
+           solid_geometry(s).faces[static_cast<std::size_t>(f)][i];
+  }
+  /// Nodes of face f of solid s.
+  int face_size(std::int64_t s, int f) const {
+    return solid_geometry(s).faces[static_cast<std::size_t>(f)].size;
+  }
 
   Model& _m;
   const InsertOptions& _opt;
@@ -168,16 +180,18 @@ private:
   const SourceLoc _nowhere{};
   InsertReport _rep;
 
-  int _dim = 0;                            ///< of the solids
-  const ElementGeometry* _solid = nullptr; ///< the solids' faces (of the first solid block)
-  ElementType _cohesive = ElementType::COH2D4;
-  int _npe = 0, _nf = 0, _fpn = 0; ///< nodes per solid, faces per solid, nodes per face
+  int _dim = 0;                    ///< of the solids
+  std::vector<ElementType> _types; ///< the solid types of the model, in order of appearance
+  int _nf = 0;                     ///< the most faces of any of them (face ids: s*_nf + f)
+  bool _quad_faces = false;        ///< some faces are quadrilaterals
 
   bool _between = false;
   const ElementSet *_es_in = nullptr, *_es_a = nullptr, *_es_b = nullptr;
 
-  std::vector<NodeIndex> _conn;      ///< old node of corner s*npe + a of solid s
-  std::vector<ElementIndex> _global; ///< model element index of solid s
+  std::vector<NodeIndex> _conn;       ///< old node of corner _first[s] + a of solid s
+  std::vector<std::int32_t> _first;   ///< first corner of solid s (n_solids + 1 entries)
+  std::vector<std::uint8_t> _type_of; ///< solid s is of type _types[_type_of[s]]
+  std::vector<ElementIndex> _global;  ///< model element index of solid s
   std::vector<std::uint8_t> _in_a, _in_b;
   std::vector<Pair> _to_insert, _to_join;
   std::vector<NodeIndex> _new_conn; ///< new node of each corner
@@ -192,7 +206,7 @@ InsertReport Insertion::run() {
   check_solids();
   check_sets();
   if (failed()) return _rep;
-  if (_dim == 0) {
+  if (_types.empty()) {
     _diag.warning(_nowhere, kWhat, "no solid elements: nothing inserted");
     return _rep;
   }
@@ -209,7 +223,7 @@ InsertReport Insertion::run() {
   return _rep;
 }
 
-/// Which solids, which dimension; the solids' faces and the cohesive type that fits them.
+/// Which solids, which dimension; the cohesive types that fit their faces.
 void Insertion::check_solids() {
   for (const auto& b : _m.blocks) {
     if (is_cohesive(b.type)) {
@@ -218,30 +232,28 @@ void Insertion::check_solids() {
                       " elements: insertion needs a mesh of solids only"));
       continue;
     }
-    if (_dim != 0 && dimension(b.type) != _dim)
+    if (_dim != 0 && dimension(b.type) != _dim) {
       _diag.error(b.loc, kWhat, "2-D and 3-D solids in one model: cannot insert");
-    else if (_solid != nullptr &&
-             (n_nodes(b.type) != _solid->n_nodes ||
-              !std::ranges::equal(geometry(b.type).face_list(), _solid->face_list())))
-      _diag.error(b.loc, kWhat,
-                  cat(name(_solid->type), " and ", name(b.type),
-                      " in one model: insertion needs solids of one shape"));
+      continue;
+    }
     _dim = dimension(b.type);
-    if (_solid == nullptr) _solid = &geometry(b.type);
+    if (std::ranges::find(_types, b.type) != _types.end()) continue;
+    const ElementGeometry& g = geometry(b.type);
+    for (int f = 0; f < g.n_faces; ++f)
+      if (!cohesive_type_for_face(b.type, f)) {
+        _diag.error(
+            b.loc, kWhat,
+            cat("no cohesive element type cleave runs fits face S", f + 1, " of ", name(b.type)));
+        break;
+      }
+    _types.push_back(b.type);
+    _nf = std::max(_nf, static_cast<int>(g.n_faces));
+    for (const auto& l : g.face_list()) {
+      CLEAVE_ASSERT(l.size >= 2 && l.size <= 4, "faces of ", l.size,
+                    " nodes: the face keys hold 2 to 4");
+      _quad_faces = _quad_faces || l.size == 4;
+    }
   }
-  if (_solid == nullptr) return;
-  const auto coh = cohesive_type_for(_solid->type);
-  if (!coh) {
-    _diag.error(_nowhere, kWhat,
-                cat("no cohesive element type cleave runs fits the faces of ", name(_solid->type)));
-    _solid = nullptr;
-    return;
-  }
-  _cohesive = *coh;
-  _npe = _solid->n_nodes;
-  _nf = _solid->n_faces;
-  _fpn = _solid->faces[0].size;
-  CLEAVE_ASSERT(_fpn >= 2 && _fpn <= 4, "faces of ", _fpn, " nodes: the face keys hold 2 to 4");
 }
 
 /// The new set's name, and the sets that limit the insertion.
@@ -269,17 +281,25 @@ void Insertion::check_sets() {
   need(set_b, _es_b);
 }
 
-/// All solids in one element-major corner array (solid s: corners s*npe + a).
+/// All solids in one element-major corner array (solid s: corners _first[s] + a).
 void Insertion::gather_solids() {
+  _first.push_back(0);
   for (const auto& b : _m.blocks) {
+    CLEAVE_ASSERT(_conn.size() + b.connectivity.size() < (std::size_t{1} << 31),
+                  "too many corners for 32-bit corner ids");
     _conn.insert(_conn.end(), b.connectivity.begin(), b.connectivity.end());
-    for (std::int32_t e = 0; e < b.size(); ++e)
+    const auto t = static_cast<std::uint8_t>(std::ranges::find(_types, b.type) - _types.begin());
+    const int npe = n_nodes(b.type);
+    for (std::int32_t e = 0; e < b.size(); ++e) {
       _global.push_back(b.first + e);
+      _type_of.push_back(t);
+      _first.push_back(_first.back() + npe);
+    }
   }
   const auto n_solids = static_cast<std::int64_t>(_global.size());
   _rep.n_solids = n_solids;
   CLEAVE_ASSERT(n_solids * _nf < (std::int64_t{1} << 31), "too many solids for 32-bit face ids");
-  CLEAVE_ASSERT(_conn.size() == static_cast<std::size_t>(n_solids * _npe), "connectivity size");
+  CLEAVE_ASSERT(_conn.size() == static_cast<std::size_t>(_first.back()), "connectivity size");
 }
 
 /// in_a / in_b per solid.
@@ -308,7 +328,7 @@ bool Insertion::inserted(std::size_t s1, std::size_t s2) const {
 /// Sort-based face matching: each face shared by two solids goes to `_to_insert` or
 /// `_to_join`; a face of one solid is a boundary face; more is an error.
 void Insertion::match_faces() {
-  if (_fpn == 4)
+  if (_quad_faces)
     match_faces_as<QuadHalfFace>();
   else
     match_faces_as<HalfFace>();
@@ -316,17 +336,20 @@ void Insertion::match_faces() {
 
 template <class H> void Insertion::match_faces_as() {
   const auto n_solids = static_cast<std::int64_t>(_global.size());
-  std::vector<H> hf(static_cast<std::size_t>(n_solids * _nf));
+  std::vector<H> hf;
+  hf.reserve(static_cast<std::size_t>(n_solids * _nf));
   for (std::int64_t s = 0; s < n_solids; ++s) {
-    const NodeIndex* c = &_conn[static_cast<std::size_t>(s * _npe)];
-    for (int f = 0; f < _nf; ++f) {
+    const ElementGeometry& g = solid_geometry(s);
+    for (int f = 0; f < g.n_faces; ++f) {
+      const int fpn = g.faces[static_cast<std::size_t>(f)].size;
       std::array<std::uint32_t, 4> k{0, 0, 0, 0};
-      for (int i = 0; i < _fpn; ++i)
-        k[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(c[face_corner(f, i)]);
-      sort_face_nodes(k, _fpn);
-      H& h = hf[static_cast<std::size_t>(s * _nf + f)];
+      for (int i = 0; i < fpn; ++i)
+        k[static_cast<std::size_t>(i)] =
+            static_cast<std::uint32_t>(_conn[static_cast<std::size_t>(face_corner(s, f, i))]);
+      sort_face_nodes(k, fpn);
+      H& h = hf.emplace_back();
       h.id = static_cast<std::int32_t>(s * _nf + f);
-      h.set(k, _fpn);
+      h.set(k, fpn);
     }
   }
   std::sort(hf.begin(), hf.end());
@@ -359,12 +382,11 @@ template <class H> void Insertion::match_faces_as() {
 }
 
 void Insertion::report_shared_face(std::int32_t first_half, std::string who, std::size_t count) {
-  const NodeIndex* c = &_conn[static_cast<std::size_t>(first_half / _nf * _npe)];
+  const std::int32_t s = first_half / _nf, f = first_half % _nf;
   std::string nodes;
-  for (int a = 0; a < _fpn; ++a)
-    nodes +=
-        cat(a == 0 ? "" : " ",
-            value(_m.nodes.labels[static_cast<std::size_t>(c[face_corner(first_half % _nf, a)])]));
+  for (int a = 0; a < face_size(s, f); ++a)
+    nodes += cat(a == 0 ? "" : " ", value(_m.nodes.labels[static_cast<std::size_t>(
+                                        _conn[static_cast<std::size_t>(face_corner(s, f, a))])]));
   _diag.error(_nowhere, kWhat,
               cat("the face on nodes ", nodes, " is shared by ", count, " elements (", who,
                   "): the mesh is not manifold"));
@@ -372,8 +394,8 @@ void Insertion::report_shared_face(std::int32_t first_half, std::string who, std
 
 std::int32_t Insertion::corner_of(std::int32_t half, NodeIndex n) const {
   const std::int32_t s = half / _nf, f = half % _nf;
-  for (int i = 0; i < _fpn; ++i) {
-    const std::int32_t c = s * _npe + face_corner(f, i);
+  for (int i = 0; i < face_size(s, f); ++i) {
+    const std::int32_t c = face_corner(s, f, i);
     if (_conn[static_cast<std::size_t>(c)] == n) return c;
   }
   CLEAVE_ASSERT(false, "matched faces do not share node ", n);
@@ -386,15 +408,16 @@ void Insertion::split_nodes() {
   _n_old = _m.nodes.size();
   std::vector<std::uint8_t> on_inserted(static_cast<std::size_t>(_n_old), 0);
   for (const Pair& p : _to_insert) {
-    const NodeIndex* c = &_conn[static_cast<std::size_t>(p.lo / _nf * _npe)];
-    for (int i = 0; i < _fpn; ++i)
-      on_inserted[static_cast<std::size_t>(c[face_corner(p.lo % _nf, i)])] = 1;
+    const std::int32_t s = p.lo / _nf, f = p.lo % _nf;
+    for (int i = 0; i < face_size(s, f); ++i)
+      on_inserted[static_cast<std::size_t>(_conn[static_cast<std::size_t>(face_corner(s, f, i))])] =
+          1;
   }
   Dsu dsu(_conn.size());
   for (const Pair& p : _to_join) {
     const std::int32_t s = p.lo / _nf, f = p.lo % _nf;
-    for (int i = 0; i < _fpn; ++i) {
-      const std::int32_t c1 = s * _npe + face_corner(f, i);
+    for (int i = 0; i < face_size(s, f); ++i) {
+      const std::int32_t c1 = face_corner(s, f, i);
       const NodeIndex n = _conn[static_cast<std::size_t>(c1)];
       if (on_inserted[static_cast<std::size_t>(n)]) dsu.unite(c1, corner_of(p.hi, n));
     }
@@ -463,18 +486,12 @@ void Insertion::add_nodes() {
 }
 
 /// One cohesive element per inserted face, its bottom on the solid of the lower half-face,
-/// turned so that its thickness direction points into the other solid; and their element set.
+/// turned so that its thickness direction points into the other solid; one block per cohesive
+/// type (a mesh of wedges, or of tetrahedra and bricks, has COH3D6 and COH3D8), all in one
+/// element set.
 void Insertion::add_cohesive_block() {
   std::sort(_to_insert.begin(), _to_insert.end(),
             [](const Pair& a, const Pair& b) { return a.lo < b.lo; });
-  const ElementGeometry& g = geometry(_cohesive);
-  ElementBlock blk;
-  blk.type = _cohesive;
-  blk.elset = _rep.elset;
-  blk.first = _m.n_elements();
-  const auto npc = static_cast<std::size_t>(g.n_nodes);
-  blk.connectivity.resize(_to_insert.size() * npc);
-  blk.labels.resize(_to_insert.size());
   std::int64_t max_elem = 0;
   for (const auto& b : _m.blocks)
     for (auto l : b.labels)
@@ -482,18 +499,34 @@ void Insertion::add_cohesive_block() {
   std::int64_t n_flat = 0;
   auto centroid = [&](std::int32_t s, double* out) {
     out[0] = out[1] = out[2] = 0.0;
-    for (int a = 0; a < _npe; ++a) {
-      const double* x = xyz(_m, _conn[static_cast<std::size_t>(s * _npe + a)]);
+    const auto c0 = static_cast<std::size_t>(_first[static_cast<std::size_t>(s)]);
+    const auto c1 = static_cast<std::size_t>(_first[static_cast<std::size_t>(s) + 1]);
+    for (std::size_t c = c0; c < c1; ++c) {
+      const double* x = xyz(_m, _conn[c]);
       for (int d = 0; d < 3; ++d)
-        out[d] += x[d] / _npe;
+        out[d] += x[d] / static_cast<double>(c1 - c0);
     }
   };
-  for (std::size_t k = 0; k < _to_insert.size(); ++k) {
-    const Pair& p = _to_insert[k];
+  auto cohesive_of = [&](const Pair& p) {
+    return *cohesive_type_for_face(_types[_type_of[static_cast<std::size_t>(p.lo / _nf)]],
+                                   p.lo % _nf);
+  };
+  std::vector<ElementType> kinds; // the cohesive types, in order of their first face
+  for (const Pair& p : _to_insert)
+    if (std::ranges::find(kinds, cohesive_of(p)) == kinds.end()) kinds.push_back(cohesive_of(p));
+  std::vector<ElementBlock> blocks(kinds.size());
+  for (std::size_t t = 0; t < kinds.size(); ++t) {
+    blocks[t].type = kinds[t];
+    blocks[t].elset = _rep.elset;
+  }
+  for (const Pair& p : _to_insert) {
     const std::int32_t s1 = p.lo / _nf, f1 = p.lo % _nf, s2 = p.hi / _nf;
+    const int fpn = face_size(s1, f1);
+    const auto t =
+        static_cast<std::size_t>(std::ranges::find(kinds, cohesive_of(p)) - kinds.begin());
     std::array<NodeIndex, 4> bot{}, top{};
-    for (int i = 0; i < _fpn; ++i) {
-      const std::int32_t c1 = s1 * _npe + face_corner(f1, i);
+    for (int i = 0; i < fpn; ++i) {
+      const std::int32_t c1 = face_corner(s1, f1, i);
       bot[static_cast<std::size_t>(i)] = _new_conn[static_cast<std::size_t>(c1)];
       top[static_cast<std::size_t>(i)] =
           _new_conn[static_cast<std::size_t>(corner_of(p.hi, _conn[static_cast<std::size_t>(c1)]))];
@@ -501,22 +534,26 @@ void Insertion::add_cohesive_block() {
     double cb[3], ct[3];
     centroid(s1, cb);
     centroid(s2, ct);
-    const auto n = facet_normal_of(_m, _dim, bot.data(), _fpn);
+    const auto n = facet_normal_of(_m, _dim, bot.data(), fpn);
     const double dot = n[0] * (ct[0] - cb[0]) + n[1] * (ct[1] - cb[1]) + n[2] * (ct[2] - cb[2]);
     if (dot == 0.0) ++n_flat;
     if (dot <
         0.0) { // reverse the face: swap 1<->2 (2-D), 2<->3 (triangle) or 2<->4 (quadrilateral)
-      const auto i = static_cast<std::size_t>(_fpn == 4 ? 1 : _fpn - 2),
-                 j = static_cast<std::size_t>(_fpn == 4 ? 3 : _fpn - 1);
+      const auto i = static_cast<std::size_t>(fpn == 4 ? 1 : fpn - 2),
+                 j = static_cast<std::size_t>(fpn == 4 ? 3 : fpn - 1);
       std::swap(bot[i], bot[j]);
       std::swap(top[i], top[j]);
     }
-    NodeIndex* out = &blk.connectivity[k * npc];
-    for (int i = 0; i < _fpn; ++i) {
+    const ElementGeometry& g = geometry(kinds[t]);
+    ElementBlock& blk = blocks[t];
+    const std::size_t at = blk.connectivity.size();
+    blk.connectivity.resize(at + static_cast<std::size_t>(g.n_nodes));
+    NodeIndex* out = &blk.connectivity[at];
+    for (int i = 0; i < fpn; ++i) {
       out[g.bottom[i]] = bot[static_cast<std::size_t>(i)];
       out[g.top[i]] = top[static_cast<std::size_t>(i)];
     }
-    blk.labels[k] = ElementLabel{max_elem + 1 + static_cast<std::int64_t>(k)};
+    blk.labels.push_back(ElementLabel{0}); // numbered below, block by block
   }
   if (n_flat > 0)
     _diag.warning(
@@ -525,16 +562,25 @@ void Insertion::add_cohesive_block() {
             " inserted faces lie between solids of zero size: their orientation is arbitrary"));
   _rep.n_cohesive = static_cast<std::int64_t>(_to_insert.size());
   if (_rep.n_cohesive == 0) return;
+  // labels above the former maximum, ascending block by block
+  std::int64_t next_label = max_elem + 1;
+  for (auto& blk : blocks)
+    for (auto& l : blk.labels)
+      l = ElementLabel{next_label++};
   ElementSet es;
   es.name = _rep.elset;
   es.display = _opt.cohesive_elset;
   es.elements.resize(static_cast<std::size_t>(_rep.n_cohesive));
-  std::iota(es.elements.begin(), es.elements.end(), blk.first);
+  std::iota(es.elements.begin(), es.elements.end(), _m.n_elements());
   _m.element_sets.push_back(std::move(es));
-  if (_m.element_section.size() == static_cast<std::size_t>(blk.first))
-    _m.element_section.resize(static_cast<std::size_t>(blk.first) + blk.labels.size(), -1);
-  _m.blocks.push_back(std::move(blk));
-  _rep.block = static_cast<std::int32_t>(_m.blocks.size()) - 1;
+  _rep.block = static_cast<std::int32_t>(_m.blocks.size());
+  _rep.n_blocks = static_cast<std::int32_t>(blocks.size());
+  for (auto& blk : blocks) {
+    blk.first = _m.n_elements();
+    if (_m.element_section.size() == static_cast<std::size_t>(blk.first))
+      _m.element_section.resize(static_cast<std::size_t>(blk.first) + blk.labels.size(), -1);
+    _m.blocks.push_back(std::move(blk));
+  }
   _rep.needs_section = true;
 }
 

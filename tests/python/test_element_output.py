@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""Output of the quadrilateral and brick elements: a short explicit run of a CPS4R, a CPE4I, a
-C3D8R and a C3D8 mesh writes XDMF grids that meshio reads with the right cell types
-(Quadrilateral -> quad, Hexahedron -> hexahedron, so ParaView shows them), S with 4 or 6
-components per element, EVOL summing to the mesh volume, and ALLAE in the history of the
-reduced elements; cleave-convert turns the job file into VTU files meshio reads back."""
+"""Output of the quadrilateral, brick and wedge elements: a short explicit run of a CPS4R, a
+CPE4I, a C3D8R, a C3D8 and a C3D6 mesh writes XDMF grids that meshio reads with the right cell
+types (Quadrilateral -> quad, Hexahedron -> hexahedron, Wedge -> wedge, so ParaView shows them),
+S with 4 or 6 components per element, EVOL summing to the mesh volume, and ALLAE in the history
+of the reduced elements; cleave-convert turns the job file into VTU files meshio reads back. A
+wedge mesh with cohesive elements inserted everywhere (COH3D6 between the layers, COH3D8 on the
+sides) runs and writes all three grids with SDEG."""
 import subprocess
 import tempfile
 import unittest
@@ -36,8 +38,13 @@ def grid_deck(etype, n=4):
         for j in range(n):
             for i in range(n):
                 q = [nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k)]
-                conn.append(q + ([nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
-                                  nid(i, j + 1, k + 1)] if three else []))
+                top = [nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
+                       nid(i, j + 1, k + 1)]
+                if etype == "C3D6":  # two wedges per cube, cut along the diagonal 1-3
+                    conn.append([q[0], q[1], q[2], top[0], top[1], top[2]])
+                    conn.append([q[0], q[2], q[3], top[0], top[2], top[3]])
+                else:
+                    conn.append(q + (top if three else []))
     d.add_elements(etype, np.arange(1, len(conn) + 1), np.array(conn), elset="ALL")
     d.add_nset("LEFT", [nid(0, j, k) for k in (rng if three else [0]) for j in rng])
     d.add_nset("RIGHT", [nid(n, j, k) for k in (rng if three else [0]) for j in rng])
@@ -88,7 +95,8 @@ class QuadsAndBricks(unittest.TestCase):
             self.assertEqual(len(files), 5)
             m = meshio.read(files[-1])
             self.assertEqual({c.type for c in m.cells}, {cell})
-            self.assertEqual(m.cells[0].data.shape[1], 8 if cell == "hexahedron" else 4)
+            self.assertEqual(m.cells[0].data.shape[1],
+                             {"hexahedron": 8, "wedge": 6, "quad": 4}[cell])
 
     def test_cps4r(self):
         self.run_one("CPS4R", "quad", 4)
@@ -101,6 +109,56 @@ class QuadsAndBricks(unittest.TestCase):
 
     def test_c3d8(self):
         self.run_one("C3D8", "hexahedron", 6)
+
+    def test_c3d6(self):
+        self.run_one("C3D6", "wedge", 6)
+
+    def test_wedges_with_cohesive_everywhere(self):
+        import meshio
+        with tempfile.TemporaryDirectory() as tmp:
+            src, fdem = Path(tmp) / "wedges.inp", Path(tmp) / "fdem.inp"
+            text, volume = grid_deck("C3D6", n=2)
+            src.write_text(text)
+            r = subprocess.run([EXE, "insert-cohesive", str(src), str(fdem)], capture_output=True,
+                               text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            deck = fdem.read_text()
+            self.assertIn("TYPE=COH3D6", deck)
+            self.assertIn("TYPE=COH3D8", deck)
+            # a cohesive section and law for the inserted set, and SDEG in the field output
+            deck = deck.replace("*STEP", "*MATERIAL, NAME=GLUE\n*ELASTIC, TYPE=TRACTION\n"
+                                "1e5, 1e5, 1e5\n*DAMAGE INITIATION, CRITERION=MAXS\n5., 5., 5.\n"
+                                "*DAMAGE EVOLUTION, TYPE=ENERGY\n0.01\n*DENSITY\n1e-6\n"
+                                "*COHESIVE SECTION, ELSET=COHESIVE, MATERIAL=GLUE, "
+                                "RESPONSE=TRACTION SEPARATION\n1.\n*STEP", 1)
+            deck = deck.replace("S, LE, EVOL", "S, LE, EVOL, SDEG, STATUS")
+            fdem.write_text(deck)
+            out = Path(tmp) / "out"
+            r = subprocess.run([EXE, "run", str(fdem), "--output-dir", str(out), "--quiet"],
+                               capture_output=True, text=True, timeout=300)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            # one temporal collection per block (meshio reads one of them: parse the XDMF)
+            import xml.etree.ElementTree as ET
+            root = ET.parse(out / "fdem.xdmf").getroot()
+            last = {}
+            for coll in root.findall("./Domain/Grid"):
+                g = coll.findall("Grid")[-1]
+                topo = g.find("Topology")
+                last[coll.get("Name")] = (topo.get("TopologyType"),
+                                          int(topo.get("NumberOfElements")),
+                                          {a.get("Name") for a in g.findall("Attribute")})
+            # n = 2: 2 n^3 = 16 C3D6; COH3D6 on the triangles between the layers,
+            # 2 n^2 (n - 1) = 8; COH3D8 on the diagonals and walls, n^3 + 2 n^2 (n - 1) = 16
+            by_topology = sorted((t, n) for t, n, _ in last.values())
+            self.assertEqual(by_topology, [("Hexahedron", 16), ("Wedge", 8), ("Wedge", 16)])
+            for name, (t, n, attrs) in last.items():
+                if name.startswith("cohesive"):
+                    self.assertIn("SDEG", attrs, name)
+                    self.assertIn("STATUS", attrs, name)
+            # ParaView's reader (meshio's) opens the file and finds wedges
+            with meshio.xdmf.TimeSeriesReader(str(out / "fdem.xdmf")) as rd:
+                points, cells = rd.read_points_cells()
+                self.assertIn(cells[0].type, ("wedge", "hexahedron"))
 
 
 CRUSH = """*NODE

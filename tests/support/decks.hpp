@@ -64,7 +64,8 @@ struct RectMesh {
 };
 
 /// A box [0,L]x[0,W]x[0,H] of nx*ny*nz cubes, 6 tetrahedra per cube (conforming, C3D4) or
-/// one brick (`type` C3D8, C3D8R, ...), node sets X0, X1 (faces x = 0 and x = L), element set
+/// one brick (`type` C3D8, C3D8R, ...) or two wedges (C3D6, cut by the plane through the
+/// cube's edges 1-5 and 3-7), node sets X0, X1 (faces x = 0 and x = L), element set
 /// ALL.
 struct BoxMesh {
   int nx = 4, ny = 1, nz = 1;
@@ -86,7 +87,18 @@ struct BoxMesh {
         }
     o << "*ELEMENT, TYPE=" << type << ", ELSET=ALL\n";
     int e = 1;
-    if (type != "C3D4") { // bricks: face 1-2-3-4 at z = k, 5-8 above it
+    if (type == "C3D6") { // each brick cut into two wedges by its diagonal plane 1-3-7-5
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const int a = node(i, j, k), b = node(i + 1, j, k), c = node(i + 1, j + 1, k),
+                      dd = node(i, j + 1, k), up = node(0, 0, k + 1) - node(0, 0, k);
+            o << e++ << ", " << a << ", " << b << ", " << c << ", " << a + up << ", " << b + up
+              << ", " << c + up << "\n";
+            o << e++ << ", " << a << ", " << c << ", " << dd << ", " << a + up << ", " << c + up
+              << ", " << dd + up << "\n";
+          }
+    } else if (type != "C3D4") { // bricks: face 1-2-3-4 at z = k, 5-8 above it
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
           for (int i = 0; i < nx; ++i)

@@ -1,4 +1,5 @@
-// The isoparametric solids (CPS4, CPE4, CPS4R, CPE4R, C3D8, C3D8R) against closed forms: patch
+// The isoparametric solids (CPS4, CPE4, CPS4R, CPE4R, CPS4I, CPE4I, C3D8, C3D8R, C3D8I, C3D6)
+// against closed forms: patch
 // tests on distorted meshes (small strain, and NLGEOM with a large rotation and stretch), the
 // tangent against finite differences of the force, the lumped mass, the stable increment
 // against the spectral radius of the linearised update, the hourglass stiffness of a reduced
@@ -27,7 +28,7 @@ namespace {
 constexpr double kE = 1000.0, kNu = 0.3, kRho = 1e-6;
 
 const char* const kTypes[] = {"CPS4",  "CPE4",  "CPS4R", "CPE4R", "C3D8",
-                              "C3D8R", "CPS4I", "CPE4I", "C3D8I"};
+                              "C3D8R", "CPS4I", "CPE4I", "C3D8I", "C3D6"};
 
 bool is_3d(const std::string& t) { return t[0] == 'C' && t[1] == '3'; }
 
@@ -684,6 +685,18 @@ TEST_CASE("isoparametric solids: inverted and non-convex elements are located er
   CHECK(c[0] ==
         "bad.inp:11: *ELEMENT, TYPE=C3D8, ELSET=ALL: element 9: inverted: signed volume -1 < 0 "
         "(nodes 5-8 are on the wrong side of face 1-2-3-4)");
+  // wedge with its top triangle below the bottom one, and one listed 1-3-2 (clockwise seen
+  // from the top)
+  const std::string wn = "*NODE\n1, 0, 0, 0\n2, 1, 0, 0\n3, 0, 1, 0\n4, 0, 0, 1\n5, 1, 0, 1\n6, 0, "
+                         "1, 1\n7, 0, 0, -1\n8, 1, 0, -1\n9, 0, 1, -1\n";
+  auto wd = errors(wn +
+                   "*ELEMENT, TYPE=C3D6, ELSET=ALL\n3, 1, 2, 3, 7, 8, 9\n4, 1, 3, 2, 4, 6, 5\n5, "
+                   "1, 2, 3, 4, 5, 6\n" +
+                   mat);
+  REQUIRE(wd.size() == 2);
+  CHECK(wd[0] == "bad.inp:12: *ELEMENT, TYPE=C3D6, ELSET=ALL: element 3: inverted: signed volume "
+                 "-0.5 < 0 (nodes 4-6 are on the wrong side of face 1-2-3)");
+  CHECK(wd[1].find("bad.inp:13: *ELEMENT, TYPE=C3D6, ELSET=ALL: element 4: inverted") == 0);
   // wrong node count
   auto w = errors("*NODE\n1, 0, 0\n2, 1, 0\n3, 1, 1\n*ELEMENT, TYPE=CPE4, ELSET=ALL\n1, 1, 2, 3\n" +
                   mat);

@@ -108,14 +108,17 @@ TEST_CASE("static C3D4 cantilever agrees with CalculiX (ccx) to 1e-6") {
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("static brick cantilevers against CalculiX: C3D8I to 1e-6, C3D8 and C3D8R measured") {
+TEST_CASE("static brick and wedge cantilevers against CalculiX: C3D8I and C3D6 to 1e-6, C3D8 "
+          "and C3D8R measured") {
   // One deck for both codes (tests/support/decks.hpp writes Abaqus input). ccx's C3D8I adds
   // Wilson's bubble modes, which on a regular mesh of rectangular bricks are cleave's Taylor-
   // corrected modes (j0 / j = 1, J0 = J): the same element. ccx's C3D8 is plain 2x2x2 Gauss
   // (cleave averages the dilatation, as Abaqus), and its C3D8R hourglass stiffness is 0.0005 E V
   // sum |b|^2 (cleave: 0.005 G V sum |b|^2): the differences are reported, not asserted equal.
+  // C3D6: both codes integrate the wedge at two points (the triangle's centroid, zeta = +-1/sqrt
+  // 3) without averaging, as Abaqus/Standard: the same element.
   if (!have_ccx()) CLEAVE_SKIP("ccx is not on PATH: no CalculiX cross-check");
-  for (const std::string type : {"C3D8I", "C3D8", "C3D8R"}) {
+  for (const std::string type : {"C3D8I", "C3D6", "C3D8", "C3D8R"}) {
     CAPTURE(type);
     test::BoxMesh b;
     b.type = type;
@@ -170,7 +173,7 @@ TEST_CASE("static brick cantilevers against CalculiX: C3D8I to 1e-6, C3D8 and C3
     MESSAGE(type << ": largest |u| " << umax << ", largest difference " << err << " (" << err / umax
                  << " relative); tip u2 ccx " << tip_c << ", cleave " << tip_l);
     CHECK(umax > 1e-3);
-    if (type == "C3D8I")
+    if (type == "C3D8I" || type == "C3D6")
       CHECK(err <= 1e-6 * umax);
     else
       CHECK(err > 1e-4 * umax); // a different formulation shows (and is reported above)

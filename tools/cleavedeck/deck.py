@@ -28,7 +28,7 @@ __all__ = [
 # element_geometry.hpp) is the source; tests/python/test_element_table.py fails when they differ.
 NODES_PER_ELEMENT = {"CPS3": 3, "CPE3": 3, "C3D4": 4, "COH2D4": 4, "COH3D6": 6, "CPS4": 4, "CPE4": 4,
                      "CPS4R": 4, "CPE4R": 4, "C3D8": 8, "C3D8R": 8, "CPS4I": 4, "CPE4I": 4,
-                     "C3D8I": 8, "COH3D8": 8}
+                     "C3D8I": 8, "COH3D8": 8, "C3D6": 6}
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-.]*$")
 
 

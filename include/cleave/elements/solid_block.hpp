@@ -1,9 +1,10 @@
 /// @file solid_block.hpp
 /// Solid elements, one block per element type and section: the linear simplices CPS3, CPE3
 /// (3-node triangles) and C3D4 (4-node tetrahedron) with constant-strain kernels, and the
-/// isoparametric quadrilaterals CPS4, CPE4, CPS4R, CPE4R, CPS4I, CPE4I and bricks C3D8, C3D8R,
-/// C3D8I (src/elements/solid_iso.cpp; full integration with averaged dilatation, one point with
-/// hourglass stiffness, or full integration with condensed incompatible modes).
+/// isoparametric quadrilaterals CPS4, CPE4, CPS4R, CPE4R, CPS4I, CPE4I, bricks C3D8, C3D8R,
+/// C3D8I and the wedge C3D6 (src/elements/solid_iso.cpp; full integration with averaged
+/// dilatation, one point with hourglass stiffness, full integration with condensed
+/// incompatible modes, or plain two-point Gauss integration for the wedge).
 ///
 ///   CPS3 / CPE3: nodes 1, 2, 3 counter-clockwise; C3D4: nodes 1, 2, 3 counter-clockwise seen
 ///   from node 4. One integration point (constant strain). Quadrilaterals counter-clockwise;
@@ -221,6 +222,7 @@ private:
   std::vector<double> _khg;    ///< reduced: hourglass stiffness per element
   std::vector<double> _nshare; ///< (1/V) int N_a dV: row-sum lumped mass shares [e*npe + a]
   bool _incompatible = false;  ///< CPS4I, CPE4I, C3D8I
+  bool _average = false;       ///< full integration with averaged dilatation (CPS4 ... C3D8)
   std::vector<double> _gt;     ///< incompatible: mode gradients [((e*nq + q)*dim + k)*dim + j]
   /// incompatible: the condensed internal dofs of the last evaluation [e*dim*dim + k*dim + i],
   /// a warm start of their local solve (the solution depends on the displacements alone)

@@ -13,6 +13,9 @@
 ///   CPS3, CPE3  nodes 1, 2, 3 counter-clockwise; faces (edges) S1 = 1-2, S2 = 2-3, S3 = 3-1.
 ///   C3D4        nodes 1, 2, 3 counter-clockwise seen from node 4; faces S1 = 1-2-3,
 ///               S2 = 1-4-2, S3 = 2-4-3, S4 = 3-4-1.
+///   C3D6        bottom triangle 1-2-3 counter-clockwise seen from the top 4-5-6 (4 over 1,
+///               5 over 2, 6 over 3); faces S1 = 1-2-3, S2 = 4-6-5, S3 = 1-4-5-2,
+///               S4 = 2-5-6-3, S5 = 3-6-4-1 (two triangles and three quadrilaterals).
 ///   Abaqus lists each face of these solids so that its right-hand normal (facet_normal) points
 ///   into the element; the outward normal (face_normal) is the opposite.
 ///
@@ -49,8 +52,9 @@ enum class ElementType : std::uint8_t {
   C3D8R, // isoparametric quadrilaterals and bricks
   CPS4I,
   CPE4I,
-  C3D8I, // the same with incompatible modes
-  COH3D8 // the cohesive element of the bricks' faces
+  C3D8I,  // the same with incompatible modes
+  COH3D8, // the cohesive element of the bricks' faces
+  C3D6    // the linear wedge
 };
 enum class ElementKind : std::uint8_t { Solid, Cohesive };
 /// The reference shape (of a cohesive element: of its nodes, bottom and top face together).
@@ -59,8 +63,9 @@ enum class Shape : std::uint8_t { Triangle, Quadrilateral, Tetrahedron, Hexahedr
 /// Gauss integration (2x2, 2x2x2) with the volumetric strain averaged over the element
 /// (selectively reduced, as Abaqus's CPE4 and C3D8); one point at the centroid with hourglass
 /// control (CPS4R, C3D8R); full Gauss integration with incompatible modes condensed per
-/// element (CPS4I, CPE4I, C3D8I). Cohesive elements: None (their scheme is the block's).
-enum class Integration : std::uint8_t { None, ConstantStrain, Full, Reduced, Incompatible };
+/// element (CPS4I, CPE4I, C3D8I); plain Gauss integration without averaging (C3D6: two
+/// points, Abaqus/Standard's). Cohesive elements: None (their scheme is the block's).
+enum class Integration : std::uint8_t { None, ConstantStrain, Full, Reduced, Incompatible, Gauss };
 /// Solids: what the third direction does (2-D) or 3-D.
 enum class StressState : std::uint8_t { None, PlaneStress, PlaneStrain, ThreeD };
 
@@ -152,7 +157,7 @@ constexpr ElementGeometry brick(ElementType t, std::string_view name, Integratio
 } // namespace table_detail
 
 /// One entry per ElementType, in the order of the enumeration.
-inline constexpr std::array<ElementGeometry, 15> element_table = [] {
+inline constexpr std::array<ElementGeometry, 16> element_table = [] {
   using table_detail::brick;
   using table_detail::nodes;
   using table_detail::quad;
@@ -161,7 +166,7 @@ inline constexpr std::array<ElementGeometry, 15> element_table = [] {
   using I = Integration;
   using S = StressState;
   constexpr auto tri_faces = table_detail::kTriangleFaces;
-  return std::array<ElementGeometry, 15>{{
+  return std::array<ElementGeometry, 16>{{
       {.type = T::CPS3,
        .name = "CPS3",
        .kind = K::Solid,
@@ -245,6 +250,21 @@ inline constexpr std::array<ElementGeometry, 15> element_table = [] {
        .edges = table_detail::kHexEdges,
        .bottom = nodes({0, 1, 2, 3}),
        .top = nodes({4, 5, 6, 7})},
+      {.type = T::C3D6,
+       .name = "C3D6",
+       .kind = K::Solid,
+       .n_nodes = 6,
+       .dimension = 3,
+       .shape = Shape::Wedge,
+       .xdmf = "Wedge",
+       .integration = I::Gauss,
+       .stress_state = S::ThreeD,
+       .n_faces = 5,
+       .faces = {nodes({0, 1, 2}), nodes({3, 5, 4}), nodes({0, 3, 4, 1}), nodes({1, 4, 5, 2}),
+                 nodes({2, 5, 3, 0})},
+       .n_edges = 9,
+       .edges = {nodes({0, 1}), nodes({1, 2}), nodes({2, 0}), nodes({3, 4}), nodes({4, 5}),
+                 nodes({5, 3}), nodes({0, 3}), nodes({1, 4}), nodes({2, 5})}},
   }};
 }();
 static_assert(
@@ -294,15 +314,16 @@ constexpr int partner(ElementType t, int a) {
   return -1;
 }
 
-/// The cohesive type that fits a face of the solid `t`: the same dimension and a bottom face of
-/// as many nodes as the faces of `t` (COH2D4 for CPS3, CPE3 and the quadrilaterals, COH3D6 for
-/// C3D4, COH3D8 for C3D8 and C3D8R).
-constexpr std::optional<ElementType> cohesive_type_for(ElementType t) {
+/// The cohesive type that fits face `f` (0-based) of the solid `t`: the same dimension and a
+/// bottom face of as many nodes as the face (COH2D4 for the edges of CPS3, CPE3 and the
+/// quadrilaterals, COH3D6 for triangles (C3D4, the ends of C3D6), COH3D8 for quadrilaterals
+/// (bricks, the sides of C3D6)).
+constexpr std::optional<ElementType> cohesive_type_for_face(ElementType t, int f) {
   const ElementGeometry& s = geometry(t);
-  if (s.kind != ElementKind::Solid || s.n_faces == 0) return std::nullopt;
+  if (s.kind != ElementKind::Solid || f < 0 || f >= s.n_faces) return std::nullopt;
   for (const auto& g : element_table)
     if (g.kind == ElementKind::Cohesive && g.dimension == s.dimension &&
-        g.bottom.size == s.faces[0].size)
+        g.bottom.size == s.faces[static_cast<std::size_t>(f)].size)
       return g.type;
   return std::nullopt;
 }
@@ -327,9 +348,9 @@ constexpr int n_shear(ElementType t) { return dimension(t) - 1; }
 
 // ---- reference shapes (isoparametric solids)
 
-/// Reference coordinates of the nodes of an isoparametric shape: the corners of [-1, 1]^dim,
+/// Reference coordinates of the nodes of a quadrilateral or brick: the corners of [-1, 1]^dim,
 /// in Abaqus's order (quadrilateral: (-1,-1), (1,-1), (1,1), (-1,1); brick: the same at
-/// zeta = -1 for nodes 1-4 and zeta = +1 for nodes 5-8).
+/// zeta = -1 for nodes 1-4 and zeta = +1 for nodes 5-8). The wedge: kWedgeNodes.
 constexpr std::array<std::array<double, 3>, 8> kCorners{{{-1, -1, -1},
                                                          {1, -1, -1},
                                                          {1, 1, -1},
@@ -338,12 +359,32 @@ constexpr std::array<std::array<double, 3>, 8> kCorners{{{-1, -1, -1},
                                                          {1, -1, 1},
                                                          {1, 1, 1},
                                                          {-1, 1, 1}}};
+/// The wedge's reference nodes: the triangle (0,0), (1,0), (0,1) in (xi, eta) at zeta = -1
+/// (nodes 1-3) and at zeta = +1 (nodes 4-6).
+constexpr std::array<std::array<double, 3>, 6> kWedgeNodes{
+    {{0, 0, -1}, {1, 0, -1}, {0, 1, -1}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}}};
+/// Reference coordinates of node a of an isoparametric shape.
+constexpr const std::array<double, 3>& reference_node(Shape s, int a) {
+  return s == Shape::Wedge ? kWedgeNodes[static_cast<std::size_t>(a)]
+                           : kCorners[static_cast<std::size_t>(a)];
+}
+/// The measure of the reference shape: 4 ([-1,1]^2), 8 ([-1,1]^3), 1 (wedge: 1/2 x 2).
+constexpr double reference_measure(Shape s) {
+  return s == Shape::Quadrilateral ? 4.0 : (s == Shape::Hexahedron ? 8.0 : 1.0);
+}
 /// Shape functions N_a and their derivatives dN[a][j] = dN_a/dxi_j of a quadrilateral
-/// (bilinear) or brick (trilinear) at reference point xi.
+/// (bilinear), brick (trilinear) or wedge (N_a = L_a(xi, eta) (1 +- zeta) / 2, L = 1 - xi -
+/// eta, xi, eta) at reference point xi.
 void iso_shape(Shape s, const double* xi, double* N, double (*dN)[3]);
-/// Gauss points and weights of full integration (2 per direction, at +-1/sqrt 3, weight 1):
-/// 4 for a quadrilateral, 8 for a brick. Returns the count.
+/// Gauss points and weights of the stiffness (2 per direction, at +-1/sqrt 3, weight 1): 4 for
+/// a quadrilateral, 8 for a brick; the wedge: 2, at the triangle's centroid and zeta = +-1/sqrt 3,
+/// weight 1/2 (Abaqus/Standard's C3D6). Returns the count. Exact for det J of each shape.
 int gauss_points(Shape s, std::array<std::array<double, 3>, 8>& xi, std::array<double, 8>& w);
+/// Points and weights of the lumped mass (row sums rho integral N_a dV): the Gauss points for
+/// quadrilaterals and bricks; for the wedge 6 points (the triangle's 3-point rule at (1/6, 1/6),
+/// (2/3, 1/6), (1/6, 2/3) times zeta = +-1/sqrt 3; Abaqus: "6 integration points for its lumped
+/// mass"), exact for N_a det J. Returns the count.
+int mass_points(Shape s, std::array<std::array<double, 3>, 8>& xi, std::array<double, 8>& w);
 
 /// Linear simplex solids (CPS3, CPE3, C3D4): J[i*dim + j] = x_i(node j+2) - x_i(node 1), the
 /// Jacobian of the map from the reference element (dim x dim, row-major); returns det J.

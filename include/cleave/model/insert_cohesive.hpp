@@ -1,8 +1,10 @@
 /// @file insert_cohesive.hpp
 /// Cohesive insertion for FDEM meshes: a zero-thickness COH2D4 on every interior edge between
-/// two 2-D solids (triangles or quadrilaterals), a COH3D6 on every interior face between two
-/// C3D4, or a COH3D8 on every interior face between two bricks (C3D8, C3D8R), with the nodes
-/// split so that the solids on either side of an inserted face no longer share nodes.
+/// two 2-D solids (triangles or quadrilaterals, mixed or not), a COH3D6 on every interior
+/// triangular face (tetrahedra, the ends of wedges) and a COH3D8 on every interior
+/// quadrilateral face (bricks, the sides of wedges), in meshes of one solid type or several,
+/// with the nodes split so that the solids on either side of an inserted face no longer share
+/// nodes. Each cohesive type gets its own block; all of them form one element set.
 ///
 /// Node order of the new elements (Abaqus): the bottom face holds nodes 1-2 (COH2D4), 1-2-3
 /// (COH3D6) or 1-2-3-4 (COH3D8), the top face 3-4, 4-5-6 or 5-6-7-8, with 4 over 1 and 3 over 2
@@ -36,7 +38,8 @@ struct InsertReport {
   std::int64_t n_interior_faces = 0; ///< faces shared by two solids (inserted or not)
   std::int64_t n_boundary_faces = 0; ///< faces of one solid only
   std::int64_t n_split_nodes = 0;    ///< original nodes that received copies
-  std::int32_t block = -1;           ///< index of the new block in Model::blocks, -1 if none
+  std::int32_t block = -1;           ///< the first new block in Model::blocks, -1 if none
+  std::int32_t n_blocks = 0;         ///< new blocks (block, block + 1, ...): one per cohesive type
   std::string elset;                 ///< name of the new element set (upper-case)
   bool needs_section = false;        ///< true when cohesive elements were added: no section made
 };

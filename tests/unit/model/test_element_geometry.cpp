@@ -64,13 +64,19 @@ TEST_CASE("element table: node counts, dimensions, kinds and names") {
   }
   CHECK_FALSE(parse_element_type("C3D10").has_value());
   CHECK_FALSE(parse_element_type("cps3").has_value()); // upper-case names only
-  CHECK(cohesive_type_for(ElementType::CPS3) == ElementType::COH2D4);
-  CHECK(cohesive_type_for(ElementType::CPE3) == ElementType::COH2D4);
-  CHECK(cohesive_type_for(ElementType::C3D4) == ElementType::COH3D6);
-  CHECK(cohesive_type_for(ElementType::C3D8) == ElementType::COH3D8);
-  CHECK(cohesive_type_for(ElementType::C3D8R) == ElementType::COH3D8);
-  CHECK_FALSE(cohesive_type_for(ElementType::COH2D4).has_value());
-  CHECK_FALSE(cohesive_type_for(ElementType::COH3D8).has_value());
+  CHECK(cohesive_type_for_face(ElementType::CPS3, 0) == ElementType::COH2D4);
+  CHECK(cohesive_type_for_face(ElementType::CPE3, 2) == ElementType::COH2D4);
+  CHECK(cohesive_type_for_face(ElementType::C3D4, 0) == ElementType::COH3D6);
+  CHECK(cohesive_type_for_face(ElementType::C3D8, 5) == ElementType::COH3D8);
+  CHECK(cohesive_type_for_face(ElementType::C3D8R, 0) == ElementType::COH3D8);
+  // the wedge: triangles S1, S2, quadrilaterals S3..S5
+  CHECK(cohesive_type_for_face(ElementType::C3D6, 0) == ElementType::COH3D6);
+  CHECK(cohesive_type_for_face(ElementType::C3D6, 1) == ElementType::COH3D6);
+  for (int f = 2; f < 5; ++f)
+    CHECK(cohesive_type_for_face(ElementType::C3D6, f) == ElementType::COH3D8);
+  CHECK_FALSE(cohesive_type_for_face(ElementType::C3D6, 5).has_value());
+  CHECK_FALSE(cohesive_type_for_face(ElementType::COH2D4, 0).has_value());
+  CHECK_FALSE(cohesive_type_for_face(ElementType::COH3D8, 0).has_value());
   static_assert(n_nodes(ElementType::COH3D8) == 8 && dimension(ElementType::COH3D8) == 3 &&
                 is_cohesive(ElementType::COH3D8) && n_shear(ElementType::COH3D8) == 2);
   CHECK(geometry(ElementType::COH3D8).xdmf == "Hexahedron");
@@ -94,7 +100,7 @@ TEST_CASE("element table: quadrilaterals and bricks in Abaqus's numbering") {
        {ElementType::CPS4, ElementType::CPE4, ElementType::CPS4R, ElementType::CPE4R}) {
     CHECK(abaqus_faces(t) == quad);
     CHECK(geometry(t).xdmf == "Quadrilateral");
-    CHECK(cohesive_type_for(t) == ElementType::COH2D4);
+    CHECK(cohesive_type_for_face(t, 3) == ElementType::COH2D4);
   }
   // C3D8: S1 = 1-2-3-4, S2 = 5-8-7-6, S3 = 1-5-6-2, S4 = 2-6-7-3, S5 = 3-7-8-4, S6 = 4-8-5-1
   CHECK(abaqus_faces(ElementType::C3D8) ==
@@ -184,9 +190,72 @@ TEST_CASE("element geometry: areas, volumes, face normals and corner Jacobians o
   }
 }
 
+TEST_CASE("element geometry: the wedge C3D6") {
+  // Abaqus: S1 = 1-2-3, S2 = 4-6-5, S3 = 1-4-5-2, S4 = 2-5-6-3, S5 = 3-6-4-1
+  CHECK(abaqus_faces(ElementType::C3D6) ==
+        std::vector<std::vector<int>>{
+            {1, 2, 3}, {4, 6, 5}, {1, 4, 5, 2}, {2, 5, 6, 3}, {3, 6, 4, 1}});
+  CHECK(geometry(ElementType::C3D6).xdmf == "Wedge");
+  CHECK(geometry(ElementType::C3D6).integration == Integration::Gauss);
+  // a right prism over the triangle (0,0) (2,0) (0,1), height 3: volume 3, outward faces
+  const Points w({{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 0, 3}, {2, 0, 3}, {0, 1, 3}});
+  CHECK(solid_measure(ElementType::C3D6, w.x) == doctest::Approx(3.0).epsilon(1e-14));
+  CHECK(corner_jacobian_ratio(ElementType::C3D6, w.x) == doctest::Approx(1.0).epsilon(1e-13));
+  CHECK(gauss_jacobian_ratio(ElementType::C3D6, w.x) == doctest::Approx(1.0).epsilon(1e-13));
+  check_vec(face_normal(ElementType::C3D6, 0, w.x), {0, 0, -1});
+  check_vec(face_normal(ElementType::C3D6, 1, w.x), {0, 0, 1});
+  check_vec(face_normal(ElementType::C3D6, 2, w.x), {0, -6, 0});
+  check_vec(face_normal(ElementType::C3D6, 3, w.x), {3, 6, 0});
+  check_vec(face_normal(ElementType::C3D6, 4, w.x), {-3, 0, 0});
+  // a sheared, tapered wedge: the five outward normals close, the volume is the exact
+  // integral (the divergence theorem: V = sum over faces of centroid . n / 3 for planar faces)
+  const Points t(
+      {{0, 0, 0}, {2, 0.2, 0}, {0.3, 1, 0}, {0.5, 0.1, 2}, {2.1, 0.4, 2.2}, {0.6, 1.3, 2}});
+  Vec3 sum{};
+  for (int f = 0; f < 5; ++f) {
+    const Vec3 n = face_normal(ElementType::C3D6, f, t.x);
+    for (std::size_t i = 0; i < 3; ++i)
+      sum[i] += n[i];
+  }
+  check_vec(sum, {0, 0, 0});
+  CHECK(solid_measure(ElementType::C3D6, t.x) > 0.0);
+  // nodes 4-6 below the bottom: negative volume
+  const Points inv({{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 0, -3}, {2, 0, -3}, {0, 1, -3}});
+  CHECK(solid_measure(ElementType::C3D6, inv.x) == doctest::Approx(-3.0));
+  // shape functions: N_a(node b) = delta_ab, partition of unity, derivatives sum to zero, and
+  // the 6 mass points integrate each N_a to 1/6 of the reference volume on the prism
+  for (int b = 0; b < 6; ++b) {
+    double N[8], dN[8][3];
+    iso_shape(Shape::Wedge, kWedgeNodes[static_cast<std::size_t>(b)].data(), N, dN);
+    double sd[3] = {};
+    for (int a = 0; a < 6; ++a) {
+      CHECK(N[a] == doctest::Approx(a == b ? 1.0 : 0.0));
+      for (int j = 0; j < 3; ++j)
+        sd[j] += dN[a][j];
+    }
+    for (double x : sd)
+      CHECK(std::abs(x) < 1e-15);
+  }
+  std::array<std::array<double, 3>, 8> xi;
+  std::array<double, 8> wq;
+  CHECK(gauss_points(Shape::Wedge, xi, wq) == 2);
+  CHECK(wq[0] + wq[1] == doctest::Approx(reference_measure(Shape::Wedge)));
+  const int nm = mass_points(Shape::Wedge, xi, wq);
+  REQUIRE(nm == 6);
+  double share[6] = {};
+  for (int q = 0; q < nm; ++q) {
+    double N[8];
+    iso_shape(Shape::Wedge, xi[static_cast<std::size_t>(q)].data(), N, nullptr);
+    for (int a = 0; a < 6; ++a)
+      share[a] += wq[static_cast<std::size_t>(q)] * N[a];
+  }
+  for (double x : share)
+    CHECK(x == doctest::Approx(1.0 / 6.0).epsilon(1e-14));
+}
+
 TEST_CASE("element table: edges lie on faces, and a tetrahedron has V - E + F = 2") {
-  for (ElementType t :
-       {ElementType::CPS3, ElementType::C3D4, ElementType::CPS4, ElementType::C3D8}) {
+  for (ElementType t : {ElementType::CPS3, ElementType::C3D4, ElementType::CPS4, ElementType::C3D8,
+                        ElementType::C3D6}) {
     const auto& g = geometry(t);
     for (const auto& e : g.edge_list()) {
       REQUIRE(e.size == 2);

@@ -181,33 +181,55 @@ std::array<double, 3> coord(const Model& m, NodeIndex n) {
   return {m.nodes.coords[i], m.nodes.coords[i + 1], m.nodes.coords[i + 2]};
 }
 
+/// The solids of a model's solid blocks (those before `stop`), flattened: type and corners.
+struct Solids {
+  std::vector<ElementType> type;
+  std::vector<std::vector<NodeIndex>> corners;
+  Solids(const Model& m, std::size_t stop) {
+    for (std::size_t b = 0; b < stop; ++b) {
+      const auto& blk = m.blocks[b];
+      const int npe = n_nodes(blk.type);
+      for (std::int32_t e = 0; e < blk.size(); ++e) {
+        type.push_back(blk.type);
+        corners.emplace_back(blk.connectivity.begin() + static_cast<long>(e) * npe,
+                             blk.connectivity.begin() + static_cast<long>(e + 1) * npe);
+      }
+    }
+  }
+  std::size_t size() const { return type.size(); }
+  /// Whether the node set `nodes` is exactly a face of solid s.
+  bool is_face(std::size_t s, const std::set<NodeIndex>& nodes) const {
+    for (const auto& f : geometry(type[s]).face_list()) {
+      std::set<NodeIndex> fs;
+      for (int a : f)
+        fs.insert(corners[s][static_cast<std::size_t>(a)]);
+      if (fs == nodes) return true;
+    }
+    return false;
+  }
+};
+
 /// Independent (quadratic) oracle for the node split: solids around each old node are grouped
 /// through shared faces that are not inserted; after insertion, two corners of the same old
 /// node hold the same node exactly when they are in one group, the first group keeps the old
-/// index, and every cohesive element joins the two solids of an inserted face.
+/// index, and every cohesive element joins the two solids of an inserted face. Any number of
+/// solid blocks, of any types.
 void check_split(const Model& before, const Model& after, const InsertReport& rep,
                  const std::function<bool(ElementIndex, ElementIndex)>& inserted) {
-  const auto& b0 = before.blocks[0];
-  const auto& b1 = after.blocks[0];
-  const int npe = n_nodes(b0.type), fpn = geometry(b0.type).faces[0].size;
-  const auto ns = static_cast<std::size_t>(b0.size());
-  REQUIRE(b1.size() == b0.size());
-  // faces: corners shared by two solids
-  auto corners = [&](std::size_t s) {
-    return std::set<NodeIndex>(b0.connectivity.begin() + static_cast<long>(s) * npe,
-                               b0.connectivity.begin() + static_cast<long>(s + 1) * npe);
-  };
+  const Solids s0(before, before.blocks.size()), s1(after, before.blocks.size());
+  const auto ns = s0.size();
+  REQUIRE(s1.size() == ns);
   std::vector<std::set<NodeIndex>> cs(ns);
   for (std::size_t s = 0; s < ns; ++s)
-    cs[s] = corners(s);
+    cs[s] = std::set<NodeIndex>(s0.corners[s].begin(), s0.corners[s].end());
   std::vector<std::array<std::size_t, 2>> shared_ins, shared_kept;
   std::set<NodeIndex> on_ins;
   for (std::size_t s = 0; s < ns; ++s)
     for (std::size_t t = s + 1; t < ns; ++t) {
-      std::vector<NodeIndex> common;
+      std::set<NodeIndex> common;
       std::set_intersection(cs[s].begin(), cs[s].end(), cs[t].begin(), cs[t].end(),
-                            std::back_inserter(common));
-      if (static_cast<int>(common.size()) != fpn) continue;
+                            std::inserter(common, common.end()));
+      if (common.size() < 2 || !s0.is_face(s, common) || !s0.is_face(t, common)) continue;
       if (inserted(static_cast<ElementIndex>(s), static_cast<ElementIndex>(t))) {
         shared_ins.push_back({s, t});
         on_ins.insert(common.begin(), common.end());
@@ -244,9 +266,8 @@ void check_split(const Model& before, const Model& after, const InsertReport& re
       roots.insert(find(a));
     if (!around.empty()) expect_new += static_cast<std::int64_t>(roots.size()) - 1;
     auto new_of = [&](std::size_t s) {
-      for (int a = 0; a < npe; ++a)
-        if (b0.connectivity[s * static_cast<std::size_t>(npe) + static_cast<std::size_t>(a)] == n)
-          return b1.connectivity[s * static_cast<std::size_t>(npe) + static_cast<std::size_t>(a)];
+      for (std::size_t a = 0; a < s0.corners[s].size(); ++a)
+        if (s0.corners[s][a] == n) return s1.corners[s][a];
       return NodeIndex{-1};
     };
     for (std::size_t a = 0; a < around.size(); ++a)
@@ -259,59 +280,69 @@ void check_split(const Model& before, const Model& after, const InsertReport& re
   CHECK(after.nodes.size() == before.nodes.size() + expect_new);
   // the solids keep their geometry
   int moved = 0;
-  for (std::size_t c = 0; c < b0.connectivity.size(); ++c)
-    if (coord(before, b0.connectivity[c]) != coord(after, b1.connectivity[c])) ++moved;
+  for (std::size_t s = 0; s < ns; ++s)
+    for (std::size_t a = 0; a < s0.corners[s].size(); ++a)
+      if (coord(before, s0.corners[s][a]) != coord(after, s1.corners[s][a])) ++moved;
   CHECK(moved == 0);
 }
 
-/// Every cohesive element: shape Ok, bottom face = a face of one solid, top face = the same
-/// face of another solid, normal from bottom solid to top solid.
+/// Every cohesive element of every new block: shape Ok, bottom face = a face of one solid, top
+/// face = the same face of another solid, normal from bottom solid to top solid; the cohesive
+/// type fits the face (COH3D6 on triangles, COH3D8 on quadrilaterals, COH2D4 on edges).
 void check_cohesive(const Model& m, const InsertReport& rep) {
   REQUIRE(rep.block >= 0);
-  const auto& coh = m.blocks[static_cast<std::size_t>(rep.block)];
-  const auto& sol = m.blocks[0];
-  const int npe = n_nodes(sol.type), npc = n_nodes(coh.type), fpn = npc / 2;
-  std::vector<std::vector<std::int32_t>> solids_of(static_cast<std::size_t>(m.nodes.size()));
-  for (std::int32_t s = 0; s < sol.size(); ++s)
-    for (int a = 0; a < npe; ++a)
-      solids_of[static_cast<std::size_t>(sol.connectivity[static_cast<std::size_t>(s * npe + a)])]
-          .push_back(s);
-  auto holder = [&](std::vector<NodeIndex> face, std::int32_t not_this) {
-    for (std::int32_t s : solids_of[static_cast<std::size_t>(face[0])]) {
-      if (s == not_this) continue;
-      int hits = 0;
-      for (NodeIndex n : face)
-        for (int a = 0; a < npe; ++a)
-          hits += sol.connectivity[static_cast<std::size_t>(s * npe + a)] == n;
-      if (hits == fpn) return s;
-    }
-    return std::int32_t{-1};
+  REQUIRE(rep.n_blocks >= 1);
+  const Solids sol(m, static_cast<std::size_t>(rep.block));
+  std::vector<std::vector<std::size_t>> solids_of(static_cast<std::size_t>(m.nodes.size()));
+  for (std::size_t s = 0; s < sol.size(); ++s)
+    for (NodeIndex n : sol.corners[s])
+      solids_of[static_cast<std::size_t>(n)].push_back(s);
+  auto holder = [&](const std::vector<NodeIndex>& face, std::ptrdiff_t not_this) {
+    const std::set<NodeIndex> fs(face.begin(), face.end());
+    for (std::size_t s : solids_of[static_cast<std::size_t>(face[0])])
+      if (static_cast<std::ptrdiff_t>(s) != not_this && sol.is_face(s, fs))
+        return static_cast<std::ptrdiff_t>(s);
+    return std::ptrdiff_t{-1};
   };
-  auto centroid = [&](std::int32_t s) {
+  auto centroid = [&](std::size_t s) {
     std::array<double, 3> c{0, 0, 0};
-    for (int a = 0; a < npe; ++a) {
-      auto x = coord(m, sol.connectivity[static_cast<std::size_t>(s * npe + a)]);
-      for (int d = 0; d < 3; ++d)
-        c[static_cast<std::size_t>(d)] += x[static_cast<std::size_t>(d)] / npe;
+    for (NodeIndex n : sol.corners[s]) {
+      auto x = coord(m, n);
+      for (std::size_t d = 0; d < 3; ++d)
+        c[d] += x[d] / static_cast<double>(sol.corners[s].size());
     }
     return c;
   };
   int bad_shape = 0, bad_faces = 0, bad_orient = 0;
-  for (std::int32_t e = 0; e < coh.size(); ++e) {
-    const NodeIndex* c = &coh.connectivity[static_cast<std::size_t>(e * npc)];
-    if (cohesive_shape(m, coh.type, c) != CohesiveShape::Ok) ++bad_shape;
-    std::vector<NodeIndex> bot(c, c + fpn), top(c + fpn, c + npc);
-    const auto sb = holder(bot, -1), st = holder(top, sb);
-    if (sb < 0 || st < 0) {
-      ++bad_faces;
-      continue;
+  std::int64_t total = 0;
+  std::set<std::string> labels;
+  for (int b = 0; b < rep.n_blocks; ++b) {
+    const auto& coh = m.blocks[static_cast<std::size_t>(rep.block + b)];
+    REQUIRE(is_cohesive(coh.type));
+    CHECK(coh.elset == rep.elset);
+    const int npc = n_nodes(coh.type), fpn = npc / 2;
+    total += coh.size();
+    for (std::int32_t e = 0; e < coh.size(); ++e) {
+      const NodeIndex* c = &coh.connectivity[static_cast<std::size_t>(e * npc)];
+      if (cohesive_shape(m, coh.type, c) != CohesiveShape::Ok) ++bad_shape;
+      std::vector<NodeIndex> bot(c, c + fpn), top(c + fpn, c + npc);
+      const auto sb = holder(bot, -1), st = holder(top, sb);
+      if (sb < 0 || st < 0) {
+        ++bad_faces;
+        continue;
+      }
+      const auto cb = centroid(static_cast<std::size_t>(sb)),
+                 ct = centroid(static_cast<std::size_t>(st));
+      if (!cohesive_orientation_ok(m, coh.type, c, cb.data(), ct.data())) ++bad_orient;
     }
-    const auto cb = centroid(sb), ct = centroid(st);
-    if (!cohesive_orientation_ok(m, coh.type, c, cb.data(), ct.data())) ++bad_orient;
   }
+  CHECK(total == rep.n_cohesive);
   CHECK(bad_shape == 0);
   CHECK(bad_faces == 0);
   CHECK(bad_orient == 0);
+  const auto* es = m.find_element_set(rep.elset);
+  REQUIRE(es != nullptr);
+  CHECK(static_cast<std::int64_t>(es->elements.size()) == rep.n_cohesive);
 }
 
 } // namespace
@@ -513,7 +544,8 @@ TEST_CASE("insert_cohesive: full insertion in a block of bricks gives COH3D8") {
   }
 }
 
-TEST_CASE("insert_cohesive: quadrilaterals get COH2D4, two shapes in one model are refused") {
+TEST_CASE("insert_cohesive: quadrilaterals get COH2D4, and mixed meshes: triangles with "
+          "quadrilaterals, wedges, tetrahedra with wedges and bricks") {
   { // 4 x 3 CPS4
     Model m;
     m.nodes.dim = 2;
@@ -540,37 +572,126 @@ TEST_CASE("insert_cohesive: quadrilaterals get COH2D4, two shapes in one model a
     check_split(before, m, rep, [](ElementIndex, ElementIndex) { return true; });
     check_cohesive(m, rep);
   }
-  // tetrahedra and bricks; triangles and quadrilaterals
-  Model t = cube3d(1), q = grid2d(2, 1);
-  Model bricks = bricks3d(1);
-  for (auto& nd : bricks.blocks[0].connectivity)
-    nd += t.nodes.size(); // a brick beside the tets' nodes (shares none)
-  t.nodes.labels.insert(t.nodes.labels.end(), bricks.nodes.labels.begin(),
-                        bricks.nodes.labels.end());
-  for (std::size_t k = t.nodes.labels.size() - bricks.nodes.labels.size();
-       k < t.nodes.labels.size(); ++k)
-    t.nodes.labels[k] = NodeLabel{1000 + static_cast<std::int64_t>(k)};
-  t.nodes.coords.insert(t.nodes.coords.end(), bricks.nodes.coords.begin(),
-                        bricks.nodes.coords.end());
-  bricks.blocks[0].first = t.n_elements();
-  bricks.blocks[0].labels = {ElementLabel{5000}};
-  t.blocks.push_back(bricks.blocks[0]);
-  t.build_lookups();
-  ElementBlock quad;
-  quad.type = ElementType::CPS4;
-  quad.first = q.n_elements();
-  quad.labels = {ElementLabel{5000}};
-  quad.connectivity = {1, 2, 5, 4};
-  q.blocks.push_back(quad);
-  q.build_lookups();
-  for (Model* m : {&t, &q}) {
-    const auto n_nodes = m->nodes.size();
+  { // 2-D: quadrilateral | two triangles | quadrilateral, one strip of three unit squares
+    Model m;
+    m.nodes.dim = 2;
+    for (int j = 0; j <= 1; ++j)
+      for (int i = 0; i <= 3; ++i)
+        add_node(m, i, j, 0.0);
+    ElementBlock q, t;
+    q.type = ElementType::CPS4;
+    q.labels = {ElementLabel{1}, ElementLabel{3}};
+    q.connectivity = {0, 1, 5, 4, 2, 3, 7, 6};
+    t.type = ElementType::CPS3;
+    t.first = 2;
+    t.labels = {ElementLabel{10}, ElementLabel{11}};
+    t.connectivity = {1, 2, 6, 1, 6, 5};
+    m.blocks.push_back(q);
+    m.blocks.push_back(t);
+    m.build_lookups();
+    const Model before = m;
     Diagnostics diag;
-    insert_cohesive(*m, {}, diag);
+    const auto rep = insert_cohesive(m, {}, diag);
+    REQUIRE_FALSE(diag.has_errors());
+    CHECK(rep.n_cohesive == 3); // quad | triangle, the diagonal, triangle | quad
+    CHECK(rep.n_blocks == 1);
+    check_split(before, m, rep, [](ElementIndex, ElementIndex) { return true; });
+    check_cohesive(m, rep);
+  }
+  { // wedges: n^3 cubes, each cut into two C3D6 along a vertical diagonal plane, interior
+    // nodes moved: COH3D6 on the triangles between layers, COH3D8 on the sides
+    const int n = 3;
+    Model m = bricks3d(n, ElementType::C3D8, 0.1);
+    auto& b = m.blocks[0];
+    std::vector<NodeIndex> w;
+    for (std::int32_t e = 0; e < b.size(); ++e) {
+      const NodeIndex* c = &b.connectivity[static_cast<std::size_t>(e) * 8];
+      w.insert(w.end(), {c[0], c[1], c[2], c[4], c[5], c[6]});
+      w.insert(w.end(), {c[0], c[2], c[3], c[4], c[6], c[7]});
+    }
+    b.type = ElementType::C3D6;
+    b.connectivity = w;
+    b.labels.clear();
+    for (std::size_t e = 0; e < w.size() / 6; ++e)
+      b.labels.push_back(ElementLabel{100 + static_cast<std::int64_t>(e)});
+    m.element_sets.clear();
+    m.build_lookups();
+    const Model before = m;
+    Diagnostics diag;
+    const auto rep = insert_cohesive(m, {}, diag);
+    REQUIRE_FALSE(diag.has_errors());
+    REQUIRE(rep.n_blocks == 2);
+    std::int64_t n6 = 0, n8 = 0;
+    for (int k = 0; k < 2; ++k) {
+      const auto& c = m.blocks[static_cast<std::size_t>(rep.block + k)];
+      (c.type == ElementType::COH3D6 ? n6 : n8) += c.size();
+    }
+    CHECK(n6 == 2 * n * n * (n - 1));             // the layers' triangles
+    CHECK(n8 == n * n * n + 2 * n * n * (n - 1)); // the diagonals, the x and y walls
+    // labels above the former maximum, each once
+    std::set<std::int64_t> labels;
+    for (int k = 0; k < 2; ++k)
+      for (auto l : m.blocks[static_cast<std::size_t>(rep.block + k)].labels)
+        labels.insert(value(l));
+    CHECK(static_cast<std::int64_t>(labels.size()) == rep.n_cohesive);
+    CHECK(*labels.begin() == 100 + 2 * n * n * n);
+    check_split(before, m, rep, [](ElementIndex, ElementIndex) { return true; });
+    check_cohesive(m, rep);
+  }
+  { // a brick, a wedge on its face x = 1 (a quadrilateral side), a tetrahedron on the
+    // wedge's triangle y = 1: one COH3D8 and one COH3D6
+    Model m;
+    m.nodes.dim = 3;
+    for (int k = 0; k <= 1; ++k)
+      for (int j = 0; j <= 1; ++j)
+        for (int i = 0; i <= 1; ++i)
+          add_node(m, i, j, k); // brick nodes 0..7: i + 2j + 4k
+    const NodeIndex w2 = add_node(m, 2, 0, 0), w5 = add_node(m, 2, 1, 0);
+    const NodeIndex apex = add_node(m, 1.3, 2, 0.3);
+    ElementBlock br, we, te;
+    br.type = ElementType::C3D8;
+    br.labels = {ElementLabel{1}};
+    br.connectivity = {0, 1, 3, 2, 4, 5, 7, 6};
+    we.type = ElementType::C3D6; // triangle (1,0,0) (1,0,1) (2,0,0) at y = 0, extruded to y = 1
+    we.first = 1;
+    we.labels = {ElementLabel{2}};
+    we.connectivity = {1, 5, w2, 3, 7, w5};
+    te.type = ElementType::C3D4; // on the wedge's face 4-6-5 at y = 1
+    te.first = 2;
+    te.labels = {ElementLabel{3}};
+    te.connectivity = {3, 7, w5, apex};
+    for (auto* b : {&br, &we, &te})
+      m.blocks.push_back(*b);
+    m.build_lookups();
+    for (const auto& b : m.blocks)
+      REQUIRE(solid_measure(
+                  b.type, node_coords(b.type, m.nodes.coords.data(), b.connectivity.data())) > 0.0);
+    const Model before = m;
+    Diagnostics diag;
+    const auto rep = insert_cohesive(m, {}, diag);
+    REQUIRE_FALSE(diag.has_errors());
+    REQUIRE(rep.n_blocks == 2);
+    CHECK(m.blocks[static_cast<std::size_t>(rep.block)].type == ElementType::COH3D8);
+    CHECK(m.blocks[static_cast<std::size_t>(rep.block) + 1].type == ElementType::COH3D6);
+    CHECK(rep.n_cohesive == 2);
+    check_split(before, m, rep, [](ElementIndex, ElementIndex) { return true; });
+    check_cohesive(m, rep);
+  }
+  { // 2-D and 3-D solids together are refused, and nothing changes
+    Model t = grid2d(2, 1);
+    ElementBlock brick;
+    brick.type = ElementType::C3D8;
+    brick.first = t.n_elements();
+    brick.labels = {ElementLabel{5000}};
+    brick.connectivity = {0, 1, 4, 3, 0, 1, 4, 3};
+    t.blocks.push_back(brick);
+    t.build_lookups();
+    const auto n_nodes = t.nodes.size();
+    Diagnostics diag;
+    insert_cohesive(t, {}, diag);
     REQUIRE(diag.n_errors() == 1);
-    CHECK(diag.all()[0].message.find("in one model: insertion needs solids of one shape") !=
-          std::string::npos);
-    CHECK(m->nodes.size() == n_nodes);
+    CHECK(diag.all()[0].message.find("2-D and 3-D solids in one model") != std::string::npos);
+    CHECK(t.nodes.size() == n_nodes);
   }
 }
 
