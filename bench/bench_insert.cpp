@@ -2,6 +2,7 @@
 /// Usage: bench_insert [nx ny]        1000 x 500 squares cut into 2 CPS3 (1e6 CPS3, 501501 nodes)
 ///        bench_insert tet [n]        n^3 cubes cut into 6 C3D4 (default n = 50: 750000 C3D4)
 ///        bench_insert hex [n]        n^3 C3D8 (default n = 80: 512000 C3D8)
+///        bench_insert wedge [n]      n^3 cubes cut into 2 C3D6 (default n = 64: 524288 C3D6)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -25,9 +26,8 @@ double peak_rss_mb() {
 } // namespace
 
 int main(int argc, char** argv) {
-  const std::string mode =
-      argc > 1 && (std::string(argv[1]) == "tet" || std::string(argv[1]) == "hex") ? argv[1]
-                                                                                   : "tri";
+  const std::string arg = argc > 1 ? argv[1] : "";
+  const std::string mode = arg == "tet" || arg == "hex" || arg == "wedge" ? arg : "tri";
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   Model m;
@@ -36,9 +36,11 @@ int main(int argc, char** argv) {
     m = test::tri_grid(nx, ny);
     std::printf("grid %d x %d of CPS3\n", nx, ny);
   } else {
-    const int n = argc > 2 ? std::atoi(argv[2]) : (mode == "tet" ? 50 : 80);
-    m = mode == "tet" ? test::tet_box(n) : test::hex_box(n, n, n);
-    std::printf("box %d^3 of %s\n", n, mode == "tet" ? "C3D4" : "C3D8");
+    const int n = argc > 2 ? std::atoi(argv[2]) : (mode == "tet" ? 50 : mode == "hex" ? 80 : 64);
+    m = mode == "tet"   ? test::tet_box(n)
+        : mode == "hex" ? test::hex_box(n, n, n)
+                        : test::wedge_box(n, n, n);
+    std::printf("box %d^3 of %s\n", n, name(m.blocks[0].type).data());
   }
   const auto t1 = clock::now();
   const double rss_before = peak_rss_mb();
@@ -51,11 +53,13 @@ int main(int argc, char** argv) {
   const double s_insert = std::chrono::duration<double>(t2 - t1).count();
   std::printf("%lld solids, %lld nodes before\n", static_cast<long long>(rep.n_solids),
               static_cast<long long>(m.nodes.size() - rep.n_new_nodes));
-  const std::string_view coh = rep.block >= 0
-                                   ? name(m.blocks[static_cast<std::size_t>(rep.block)].type)
-                                   : std::string_view("cohesive elements");
-  std::printf("inserted %lld %.*s, %lld new nodes (%d nodes now), errors %zu\n",
-              static_cast<long long>(rep.n_cohesive), static_cast<int>(coh.size()), coh.data(),
+  std::string coh;
+  for (int b = 0; b < rep.n_blocks; ++b) {
+    const auto& blk = m.blocks[static_cast<std::size_t>(rep.block + b)];
+    coh += cat(b ? " + " : "", blk.size(), " ", name(blk.type));
+  }
+  std::printf("inserted %lld cohesive elements (%s), %lld new nodes (%d nodes now), errors %zu\n",
+              static_cast<long long>(rep.n_cohesive), coh.c_str(),
               static_cast<long long>(rep.n_new_nodes), m.nodes.size(), diag.n_errors());
   for (const auto& d : diag.all())
     std::printf("%s\n", d.message.c_str());

@@ -101,11 +101,9 @@ elements::HourglassControl hourglass_control(const model::Model& m, const model:
                          ") runs as STIFFNESS: Abaqus does not publish its relaxation law"),
                      false);
     break;
-  case HG::Enhanced:
-    diag.unsupported(c.loc, diag.card_at(c.loc),
-                     cat("HOURGLASS=ENHANCED (", model::name(type), " of ", sec.elset,
-                         ") is not supported; it runs as STIFFNESS"),
-                     false);
+  case HG::Enhanced: // Abaqus: "any data given on the data line will be ignored"
+    h.enhanced = true;
+    h.scale = 1.0;
     break;
   }
   return h;

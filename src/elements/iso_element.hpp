@@ -245,12 +245,14 @@ T full_force(const double* G, const double* w, const double* bm, double V0, bool
 }
 
 /// One point with the element-mean gradient (Flanagan-Belytschko uniform strain) and
-/// stiffness hourglass control: q_(i,m) = sum_a u_(a,i) gamma_(m,a) for each of the NH modes,
-/// f += khg q gamma, hourglass energy khg q^2 / 2 (added to `*hourglass`). Adds the internal
+/// stiffness hourglass control: q_(m,i) = sum_a u_(a,i) gamma_(m,a) for each of the NH modes,
+/// f += khg q gamma, hourglass energy khg q^2 / 2 (added to `*hourglass`). With `hgm` (the
+/// enhanced form, NH*DIM x NH*DIM, row (m*DIM + i)) the hourglass forces are f_(a,j) +=
+/// sum_m gamma_(m,a) (hgm q)_(m,j), energy q.hgm q / 2, and khg is not used. Adds the internal
 /// force to `f`, returns the strain energy.
 template <class T, int DIM, int NPE, int NH>
-T reduced_force(const double* bm, double V0, const double* gam, double khg, const T* u,
-                const double* C, bool nlgeom, T* f, T* hourglass, bool* inverted) {
+T reduced_force(const double* bm, double V0, const double* gam, double khg, const double* hgm,
+                const T* u, const double* C, bool nlgeom, T* f, T* hourglass, bool* inverted) {
   T H[3][3] = {};
   for (int a = 0; a < NPE; ++a)
     for (int i = 0; i < DIM; ++i)
@@ -265,6 +267,27 @@ T reduced_force(const double* bm, double V0, const double* gam, double khg, cons
         acc += P[i][j] * bm[a * DIM + j];
       f[a * DIM + i] += V0 * acc;
     }
+  if (hgm) {
+    constexpr int NQH = NH * DIM;
+    T q[NQH];
+    for (int m = 0; m < NH; ++m)
+      for (int i = 0; i < DIM; ++i) {
+        T acc = 0.0;
+        for (int a = 0; a < NPE; ++a)
+          acc += u[a * DIM + i] * gam[m * NPE + a];
+        q[m * DIM + i] = acc;
+      }
+    for (int r = 0; r < NQH; ++r) {
+      T mq = 0.0;
+      for (int c = 0; c < NQH; ++c)
+        mq += hgm[r * NQH + c] * q[c];
+      *hourglass += 0.5 * q[r] * mq;
+      const int m = r / DIM, j = r % DIM;
+      for (int a = 0; a < NPE; ++a)
+        f[a * DIM + j] += gam[m * NPE + a] * mq;
+    }
+    return 0.5 * V0 * se;
+  }
   for (int m = 0; m < NH; ++m)
     for (int i = 0; i < DIM; ++i) {
       T q = 0.0;
@@ -393,6 +416,88 @@ bool solve_internal(const double* G, const double* w, const double* Gt, const do
     if (dn <= 1e-13 * (an + umax) || dn == 0.0) return true;
   }
   return false;
+}
+
+/// The enhanced hourglass stiffness of a reduced element (HOURGLASS=ENHANCED): the matrix M
+/// (NH*DIM x NH*DIM) with G^T M G = K_I - K_1, where K_I is the small-strain stiffness of the
+/// same element with incompatible modes (full Gauss points G, w, mode gradients Gt, the
+/// modes condensed), K_1 the one-point uniform-strain stiffness (bm, V0) and G u the
+/// hourglass amplitudes q_(m,i) = sum_a u_(a,i) gamma_(m,a). K_I - K_1 vanishes on linear
+/// fields (both elements pass the patch test and the modes integrate to zero), so it lives on
+/// the hourglass modes and M = P (K_I - K_1) P^T with P = (G G^T)^-1 G reproduces it exactly:
+/// the reduced element then bends as the incompatible-mode one. Returns false when G G^T or
+/// the modes' block is singular (a degenerate element).
+template <int DIM, int NPE, int NQ, int NH>
+bool enhanced_hourglass(const double* G, const double* w, const double* Gt, const double* bm,
+                        double V0, const double* gam, const double* C, double* M) {
+  constexpr int ND = NPE * DIM, NA = DIM * DIM, N = ND + NA, NQH = NH * DIM;
+  using D = Dual<N>;
+  D uu[ND], aa[NA], f[ND] = {}, fa[NA] = {};
+  for (int k = 0; k < ND; ++k) {
+    uu[k] = D(0.0);
+    uu[k].d[k] = 1.0;
+  }
+  for (int k = 0; k < NA; ++k) {
+    aa[k] = D(0.0);
+    aa[k].d[ND + k] = 1.0;
+  }
+  bool inv = false;
+  (void)incompatible_force<D, DIM, NPE, NQ>(G, w, Gt, uu, aa, C, false, f, fa, &inv);
+  // K_I = Kuu - Kua Kaa^-1 Kau
+  double K[ND * ND];
+  for (int c = 0; c < ND; ++c) {
+    double A[NA * NA], b[NA];
+    for (int i = 0; i < NA; ++i) {
+      b[i] = fa[i].d[c];
+      for (int j = 0; j < NA; ++j)
+        A[i * NA + j] = fa[i].d[ND + j];
+    }
+    if (!solve_small<NA>(A, b)) return false;
+    for (int r = 0; r < ND; ++r) {
+      double acc = f[r].d[c];
+      for (int i = 0; i < NA; ++i)
+        acc -= f[r].d[ND + i] * b[i];
+      K[r * ND + c] = acc;
+    }
+  }
+  using D1 = Dual<ND>;
+  D1 u1[ND], f1[ND] = {}, hg = 0.0;
+  for (int k = 0; k < ND; ++k) {
+    u1[k] = D1(0.0);
+    u1[k].d[k] = 1.0;
+  }
+  (void)reduced_force<D1, DIM, NPE, NH>(bm, V0, gam, 0.0, nullptr, u1, C, false, f1, &hg, &inv);
+  for (int r = 0; r < ND; ++r)
+    for (int c = 0; c < ND; ++c)
+      K[r * ND + c] -= f1[r].d[c];
+  // P = (Gamma Gamma^T)^-1 Gamma, per direction
+  double Ainv[NH][NPE];
+  for (int a = 0; a < NPE; ++a) {
+    double A[NH * NH], b[NH];
+    for (int m = 0; m < NH; ++m) {
+      b[m] = gam[m * NPE + a];
+      for (int n = 0; n < NH; ++n) {
+        double acc = 0.0;
+        for (int k = 0; k < NPE; ++k)
+          acc += gam[m * NPE + k] * gam[n * NPE + k];
+        A[m * NH + n] = acc;
+      }
+    }
+    if (!solve_small<NH>(A, b)) return false;
+    for (int m = 0; m < NH; ++m)
+      Ainv[m][a] = b[m];
+  }
+  // M = P K P^T, P[(m,i)][(a,j)] = Ainv[m][a] delta_ij
+  for (int r = 0; r < NQH; ++r)
+    for (int c = 0; c < NQH; ++c) {
+      const int m = r / DIM, i = r % DIM, n = c / DIM, j = c % DIM;
+      double acc = 0.0;
+      for (int a = 0; a < NPE; ++a)
+        for (int b = 0; b < NPE; ++b)
+          acc += Ainv[m][a] * K[(a * DIM + i) * ND + b * DIM + j] * Ainv[n][b];
+      M[r * NQH + c] = acc;
+    }
+  return true;
 }
 
 } // namespace cleave::elements::iso

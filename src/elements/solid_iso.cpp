@@ -47,6 +47,7 @@ void SolidBlock::iso_setup(const double* x) {
   _incompatible = g.integration == model::Integration::Incompatible;
   _average = g.integration == model::Integration::Full;
   const bool full = _average || _incompatible || g.integration == model::Integration::Gauss;
+  const bool enhanced = !full && _hgc.enhanced;
   std::array<std::array<double, 3>, 8> xi;
   std::array<double, 8> wg;
   const int ng = model::gauss_points(g.shape, xi, wg);
@@ -64,6 +65,7 @@ void SolidBlock::iso_setup(const double* x) {
   } else {
     _gam.assign(n * static_cast<std::size_t>(_nh * npe), 0.0);
     _khg.assign(n, 0.0);
+    if (enhanced) _hgm.assign(n * static_cast<std::size_t>(_nh * d * _nh * d), 0.0);
     _chg.assign(n, 0.0);
   }
   _bm.assign(n * nd, 0.0);
@@ -81,7 +83,9 @@ void SolidBlock::iso_setup(const double* x) {
     double* bm = &_bm[e * nd];
     // incompatible modes: the centre Jacobian J0 maps the mode gradients (Taylor's correction)
     double R0[3][3] = {}, j0 = 0.0;
-    if (_incompatible) {
+    // ENHANCED hourglass: the element's Gauss-point data of the incompatible-mode form
+    double eg[kMaxQ * 24], ew[kMaxQ], et[kMaxQ * 9];
+    if (_incompatible || enhanced) {
       const double c0[3] = {0.0, 0.0, 0.0};
       double dN0[8][3];
       model::iso_shape(g.shape, c0, nullptr, dN0);
@@ -116,6 +120,16 @@ void SolidBlock::iso_setup(const double* x) {
           bm[a * d + i] += w * gx[a][i];
           gsum += w * gx[a][i] * gx[a][i];
         }
+      if (enhanced) {
+        for (int a = 0; a < npe; ++a)
+          for (int i = 0; i < d; ++i)
+            eg[(q * npe + a) * d + i] = gx[a][i];
+        ew[q] = w;
+        const double* xq = xi[static_cast<std::size_t>(q)].data();
+        for (int k = 0; k < d; ++k)
+          for (int j = 0; j < d; ++j)
+            et[(q * d + k) * d + j] = (dj != 0.0 ? j0 / dj : 0.0) * R0[j][k] * (-2.0 * xq[k]);
+      }
       if (full) {
         double* gq = &_gq[(e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q)) * nd];
         for (int a = 0; a < npe; ++a)
@@ -178,7 +192,23 @@ void SolidBlock::iso_setup(const double* x) {
       }
       _khg[e] = 0.005 * _hgc.scale * G * V * bb; // Abaqus/Standard's 0.005 G
       _chg[e] = 0.1 * _hgc.scale * _rho * _cd * V * std::sqrt(bb);
-      if (_k.wave_modulus > 0.0 && V > 0.0) sum += _khg[e] * gg / (_k.wave_modulus * V);
+      double kb = _khg[e]; // bounds the largest eigenvalue of the hourglass stiffness / gg
+      if (enhanced) {
+        const auto nm = static_cast<std::size_t>(_nh * d * _nh * d);
+        double* M = &_hgm[e * nm];
+        const bool ok =
+            d == 2 ? iso::enhanced_hourglass<2, 4, 4, 1>(eg, ew, et, bm, V, gam, _k.c.data(), M)
+                   : iso::enhanced_hourglass<3, 8, 8, 4>(eg, ew, et, bm, V, gam, _k.c.data(), M);
+        if (!ok && _bad < 0) _bad = static_cast<std::int32_t>(e);
+        kb = 0.0; // Gershgorin: the largest absolute row sum of M
+        for (int r = 0; r < _nh * d; ++r) {
+          double row = 0.0;
+          for (int c = 0; c < _nh * d; ++c)
+            row += std::abs(M[static_cast<std::size_t>(r * _nh * d + c)]);
+          kb = std::max(kb, row);
+        }
+      }
+      if (_k.wave_modulus > 0.0 && V > 0.0) sum += kb * gg / (_k.wave_modulus * V);
     }
     _le[e] = sum > 0.0 ? 2.0 / std::sqrt(npe * sum) : 0.0;
   }
@@ -373,7 +403,8 @@ SolidSums SolidBlock::iso_force(std::span<const double> u, std::span<const doubl
                                                     _average, ue, _k.c.data(), nlgeom, fe, &inv);
       else {
         const double* gam = &_gam[e * NH * NPE];
-        se += iso::reduced_force<double, DIM, NPE, NH>(bm, _vol[e], gam, _khg[e] * kw, ue,
+        const double* hgm = _hgm.empty() ? nullptr : &_hgm[e * NH * DIM * NH * DIM];
+        se += iso::reduced_force<double, DIM, NPE, NH>(bm, _vol[e], gam, _khg[e] * kw, hgm, ue,
                                                        _k.c.data(), nlgeom, fe, &hg, &inv);
         if (hv) { // viscous hourglass forces on the hourglass rates q' = sum_a v_a gamma_a
           const double c = _chg[e] * _hgc.viscous;
@@ -427,7 +458,7 @@ SolidSums SolidBlock::iso_force(std::span<const double> u, std::span<const doubl
     const auto e0 = static_cast<std::size_t>(first), e1 = static_cast<std::size_t>(last);
     std::size_t head = e1, tail = e1; // per element: [e0, head) and [tail, e1)
     if constexpr (NQ == 1 && !INC)
-      if (!visc && !hv) { // reduced elements: whole chunks through the vectorised kernel
+      if (!visc && !hv && _hgm.empty()) { // reduced: whole chunks through the vectorised kernel
         constexpr auto W = static_cast<std::size_t>(kChunk);
         const std::size_t c0 = (e0 + W - 1) / W, c1 = e1 / W;
         if (c1 > c0) {
@@ -505,7 +536,8 @@ void SolidBlock::iso_tangent(std::span<const double> u, bool nlgeom, std::span<d
                                              ue, _k.c.data(), nlgeom, fe, &inv);
     } else {
       D hg = 0.0;
-      (void)iso::reduced_force<D, DIM, NPE, NH>(bm, _vol[e], &_gam[e * NH * NPE], _khg[e], ue,
+      const double* hgm = _hgm.empty() ? nullptr : &_hgm[e * NH * DIM * NH * DIM];
+      (void)iso::reduced_force<D, DIM, NPE, NH>(bm, _vol[e], &_gam[e * NH * NPE], _khg[e], hgm, ue,
                                                 _k.c.data(), nlgeom, fe, &hg, &inv);
     }
     double* K = ke.data() + static_cast<std::size_t>(ei) * ND * ND;

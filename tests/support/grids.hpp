@@ -122,6 +122,27 @@ inline model::Model hex_box(int nx, int ny, int nz, double hx = 1.0, double hy =
   return m;
 }
 
+/// hex_box's bricks each cut into two C3D6 by the plane through their edges 1-5 and 3-7 (the
+/// wedges 1-2-3 / 5-6-7 and 1-3-4 / 5-7-8); labels from 1.
+inline model::Model wedge_box(int nx, int ny, int nz, double hx = 1.0, double hy = 1.0,
+                              double hz = 1.0) {
+  model::Model m = hex_box(nx, ny, nz, hx, hy, hz);
+  auto& b = m.blocks[0];
+  std::vector<NodeIndex> w;
+  w.reserve(b.connectivity.size() / 8 * 12);
+  for (std::size_t e = 0; e < b.connectivity.size() / 8; ++e) {
+    const NodeIndex* c = &b.connectivity[8 * e];
+    w.insert(w.end(), {c[0], c[1], c[2], c[4], c[5], c[6], c[0], c[2], c[3], c[4], c[6], c[7]});
+  }
+  b.type = model::ElementType::C3D6;
+  b.connectivity = std::move(w);
+  b.labels.clear();
+  for (std::size_t e = 0; e < b.connectivity.size() / 6; ++e)
+    b.labels.push_back(ElementLabel{static_cast<std::int64_t>(e) + 1});
+  m.build_lookups();
+  return m;
+}
+
 /// n^3 cubes as bricks of `type` (C3D8R, C3D8, ...): hex_box(n, n, n, ...).
 inline model::Model brick_box(int n, model::ElementType type, double hx = 1.0, double hy = 1.0,
                               double hz = 1.0) {

@@ -32,7 +32,14 @@ const char* const kTypes[] = {"CPS4",  "CPE4",  "CPS4R", "CPE4R", "C3D8",
 
 bool is_3d(const std::string& t) { return t[0] == 'C' && t[1] == '3'; }
 
-std::string material(double nu = kNu) {
+/// The material and section; `controls` non-empty: a *SECTION CONTROLS card with these
+/// parameters (e.g. "HOURGLASS=ENHANCED") referred to by the section.
+std::string material(double nu = kNu, const std::string& controls = "") {
+  if (!controls.empty())
+    return cat("*MATERIAL, NAME=M\n*ELASTIC\n", kE, ", ", nu, "\n*DENSITY\n", kRho,
+               "\n*SOLID SECTION, ELSET=ALL, MATERIAL=M, CONTROLS=HG\n1.0\n"
+               "*SECTION CONTROLS, NAME=HG, ",
+               controls, "\n");
   return cat("*MATERIAL, NAME=M\n*ELASTIC\n", kE, ", ", nu, "\n*DENSITY\n", kRho,
              "\n*SOLID SECTION, ELSET=ALL, MATERIAL=M\n", "1.0\n");
 }
@@ -392,7 +399,8 @@ namespace {
 /// pure-bending solution of plane elasticity, v(L) = M L^2 / (2 E' I) (E' = E in plane stress,
 /// E / (1 - nu^2) in plane strain). Returns v at the tip (mean over the end nodes) over that,
 /// and ALLAE / ALLIE.
-std::pair<double, double> bending_ratio(const std::string& type, int nx, int ny, double nu) {
+std::pair<double, double> bending_ratio(const std::string& type, int nx, int ny, double nu,
+                                        const std::string& controls = "") {
   test::RectMesh r;
   r.type = type;
   r.nx = nx, r.ny = ny, r.L = 10, r.H = 1;
@@ -405,7 +413,7 @@ std::pair<double, double> bending_ratio(const std::string& type, int nx, int ny,
     if (j < ny) fx += -M / I * h * (y / 3.0 + (y + h) / 6.0);
     loads += cat(r.node(nx, j), ", 1, ", fmt_full(fx), "\n");
   }
-  const std::string deck = r.text() + material(nu) +
+  const std::string deck = r.text() + material(nu, controls) +
                            "*STEP\n*STATIC\n1, 1\n*BOUNDARY\nLEFT, 1, 1\n" +
                            cat(r.node(0, ny / 2), ", 2, 2\n") + loads + "*END STEP\n";
   Built b = build(deck);
@@ -473,7 +481,8 @@ namespace {
 /// consistent forces of sigma_xx = M z' / I on the end face), x fixed on the left face, y at one
 /// node and z at the two bottom nodes of the left face: v / v_beam at the tip (mean w over the
 /// end nodes, for which the anticlastic terms cancel).
-double bending_ratio_3d(const std::string& type, int nx, double nu) {
+double bending_ratio_3d(const std::string& type, int nx, double nu,
+                        const std::string& controls = "") {
   test::BoxMesh b;
   b.type = type;
   b.nx = nx, b.ny = 1, b.nz = 1, b.L = 10, b.W = 1, b.H = 1;
@@ -482,9 +491,9 @@ double bending_ratio_3d(const std::string& type, int nx, double nu) {
   for (int j = 0; j <= 1; ++j)
     for (int k = 0; k <= 1; ++k) // each node carries a quarter-face share of the linear traction
       loads += cat(b.node(nx, j, k), ", 1, ", fmt_full((k == 1 ? -1.0 : 1.0) * M / I / 24.0), "\n");
-  const std::string deck = b.text() + material(nu) + "*STEP\n*STATIC\n1, 1\n*BOUNDARY\nX0, 1, 1\n" +
-                           cat(b.node(0, 0, 0), ", 2, 3\n", b.node(0, 1, 0), ", 3, 3\n") + loads +
-                           "*END STEP\n";
+  const std::string deck =
+      b.text() + material(nu, controls) + "*STEP\n*STATIC\n1, 1\n*BOUNDARY\nX0, 1, 1\n" +
+      cat(b.node(0, 0, 0), ", 2, 3\n", b.node(0, 1, 0), ", 3, 3\n") + loads + "*END STEP\n";
   Built bb = build(deck);
   test::RecordingSink sink;
   for (int j = 0; j <= 1; ++j)
@@ -512,6 +521,97 @@ TEST_CASE("isoparametric solids: 3-D beams one element thick in pure bending") {
     const double full = bending_ratio_3d("C3D8", nx, 0.0);
     CHECK(full < 1.0);
     CHECK(full == doctest::Approx(2.0 / (1.0 + r * r)).epsilon(0.08));
+  }
+}
+
+TEST_CASE("isoparametric solids: HOURGLASS=ENHANCED bends as the incompatible-mode element") {
+  // The enhanced hourglass stiffness is the incompatible-mode element's stiffness in the
+  // hourglass modes (docs/theory/elements.md section 3): one reduced element through the
+  // thickness gives beam theory exactly on rectangles, in 2-D and 3-D, plane stress and strain.
+  for (const std::string type : {"CPS4R", "CPE4R"})
+    for (const int nx : {10, 4, 2}) {
+      CAPTURE(type);
+      CAPTURE(nx);
+      const auto [ratio, ae] = bending_ratio(type, nx, 1, 0.3, "HOURGLASS=ENHANCED");
+      CHECK(ratio == doctest::Approx(1.0).epsilon(1e-9));
+      CHECK(ae > 0.5); // the bending is carried by the hourglass modes, in ALLAE
+    }
+  for (const int nx : {10, 4}) {
+    CAPTURE(nx);
+    CHECK(bending_ratio_3d("C3D8R", nx, 0.3, "HOURGLASS=ENHANCED") ==
+          doctest::Approx(bending_ratio_3d("C3D8I", nx, 0.3)).epsilon(1e-9));
+    CHECK(bending_ratio_3d("C3D8R", nx, 0.3, "HOURGLASS=ENHANCED") ==
+          doctest::Approx(1.0).epsilon(1e-8));
+  }
+  // the data line is ignored (Abaqus), a scale factor changes nothing
+  CHECK(bending_ratio("CPS4R", 4, 1, 0.3, "HOURGLASS=ENHANCED\n5.").first ==
+        doctest::Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("isoparametric solids: ENHANCED on distorted meshes: patch test, tangent, stable "
+          "increment, and the stiffness of the incompatible-mode element") {
+  for (const std::string type : {"CPS4R", "CPE4R", "C3D8R"}) {
+    CAPTURE(type);
+    Built b = build(distorted_mesh(type) + material(kNu, "HOURGLASS=ENHANCED"));
+    auto& blk = b.d.solids[0];
+    const int d = b.d.dim, n = b.d.n_dofs();
+    // linear fields do not excite the enhanced hourglass forces either
+    const double F[3][3] = {
+        {1.002, 0.0007, -0.0004}, {-0.0011, 0.9985, 0.0009}, {0.0006, 0.0003, 1.0012}};
+    const auto ul = linear_field(b, F);
+    std::vector<double> v(ul.size(), 0.0), f(ul.size(), 0.0);
+    const auto sums = blk.add_internal_force(ul, v, false, 0.0, 0.0, f);
+    double fmax = 0.0, finner = 0.0;
+    for (int k = 0; k < b.d.n_nodes; ++k)
+      for (int i = 0; i < d; ++i) {
+        const double x = std::abs(f[static_cast<std::size_t>(k * d + i)]);
+        fmax = std::max(fmax, x);
+        if (!on_boundary(b, k)) finner = std::max(finner, x);
+      }
+    CHECK(finner < 1e-11 * fmax * 1e3);
+    CHECK(std::abs(sums.hourglass_energy) < 1e-20);
+    // small strain: the stiffness equals the incompatible-mode element's, element by element,
+    // on distorted elements too
+    std::string inc = type;
+    inc.back() = 'I';
+    Built bi = build(distorted_mesh(inc) + material());
+    const auto z = std::vector<double>(static_cast<std::size_t>(n), 0.0);
+    const Eigen::MatrixXd K = global_tangent(b, z, false), KI = global_tangent(bi, z, false);
+    CHECK((K - KI).cwiseAbs().maxCoeff() < 1e-9 * KI.cwiseAbs().maxCoeff());
+    // NLGEOM: the tangent is the derivative of the force
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> dist(-0.05, 0.05);
+    std::vector<double> u(static_cast<std::size_t>(n));
+    for (auto& x : u)
+      x = dist(rng);
+    const Eigen::MatrixXd Kn = global_tangent(b, u, true);
+    double err = 0.0;
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> up = u, um = u, fp(u.size(), 0.0), fm(u.size(), 0.0);
+      up[static_cast<std::size_t>(j)] += 1e-6;
+      um[static_cast<std::size_t>(j)] -= 1e-6;
+      blk.add_internal_force(up, v, true, 0.0, 0.0, fp);
+      blk.add_internal_force(um, v, true, 0.0, 0.0, fm);
+      for (int i = 0; i < n; ++i)
+        err = std::max(err, std::abs(Kn(i, j) + (fp[static_cast<std::size_t>(i)] -
+                                                 fm[static_cast<std::size_t>(i)]) /
+                                                    2e-6));
+    }
+    CHECK(err / Kn.cwiseAbs().maxCoeff() < 1e-7);
+    // the stable increment still bounds the critical one
+    std::vector<double> mass(static_cast<std::size_t>(b.d.n_nodes), 0.0);
+    blk.add_lumped_mass(mass);
+    Eigen::VectorXd s(n);
+    for (int k = 0; k < n; ++k)
+      s(k) = 1.0 / std::sqrt(mass[static_cast<std::size_t>(k / d)]);
+    const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
+    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff();
+    std::vector<double> dt(static_cast<std::size_t>(blk.size()));
+    blk.stable_increments(dt, 0.0, 0.0, {});
+    const double est = *std::min_element(dt.begin(), dt.end()), crit = 2.0 / std::sqrt(lmax);
+    INFO("estimate ", est, " critical ", crit);
+    CHECK(est <= crit);
+    CHECK(est > 0.3 * crit);
   }
 }
 
@@ -792,9 +892,7 @@ TEST_CASE("isoparametric solids: *SECTION CONTROLS hourglass parameters are chec
   CHECK(messages("*SECTION CONTROLS, NAME=HG, HOURGLASS=STIFFNESS\n-1.\n")
             .find("hg.inp:13: *SECTION CONTROLS, NAME=HG, HOURGLASS=STIFFNESS: the displacement "
                   "hourglass scale factor -1 must be positive") != std::string::npos);
-  CHECK(messages("*SECTION CONTROLS, NAME=HG, HOURGLASS=ENHANCED\n")
-            .find("note: *SECTION CONTROLS, NAME=HG, HOURGLASS=ENHANCED: HOURGLASS=ENHANCED "
-                  "(CPS4R of ALL) is not supported; it runs as STIFFNESS") != std::string::npos);
+  CHECK(messages("*SECTION CONTROLS, NAME=HG, HOURGLASS=ENHANCED\n").empty());
   CHECK(messages("*SECTION CONTROLS, NAME=HG, HOURGLASS=STIFFNESS\n2.\n").find("error") ==
         std::string::npos);
 }

@@ -53,6 +53,9 @@ struct HourglassControl {
   double scale = 1.0;     ///< displacement hourglass scale factor
   double stiffness = 1.0; ///< share of the stiffness form (COMBINED: WEIGHT FACTOR)
   double viscous = 0.0;   ///< share of the viscous form (VISCOUS: 1; COMBINED: 1 - WEIGHT FACTOR)
+  /// ENHANCED: the hourglass stiffness of the incompatible-mode element instead of 0.005 G
+  /// (a matrix per element; `scale` is not used, as Abaqus ignores the data line)
+  bool enhanced = false;
 };
 
 /// Energies and rates a kernel adds up over its elements.
@@ -220,6 +223,7 @@ private:
   std::vector<double> _bm;     ///< element-mean gradient (1/V) int dN_a/dX_j [(e*npe + a)*dim + j]
   std::vector<double> _gam;    ///< reduced: hourglass vectors [(e*nh + m)*npe + a]
   std::vector<double> _khg;    ///< reduced: hourglass stiffness per element
+  std::vector<double> _hgm;    ///< reduced, ENHANCED: (nh*dim)^2 hourglass matrix per element
   std::vector<double> _nshare; ///< (1/V) int N_a dV: row-sum lumped mass shares [e*npe + a]
   bool _incompatible = false;  ///< CPS4I, CPE4I, C3D8I
   bool _average = false;       ///< full integration with averaged dilatation (CPS4 ... C3D8)
