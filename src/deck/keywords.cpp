@@ -9,7 +9,6 @@ const std::vector<ForeignKeyword>& foreign_keywords() {
   static const std::vector<ForeignKeyword> list = {
       // changes the physics: an error
       {"USER MATERIAL", true, "user materials (UMAT/VUMAT) are not run"},
-      {"DEPVAR", true, "solution-dependent state variables belong to a user material"},
       {"USER ELEMENT", true, "user elements are not run"},
       {"UEL PROPERTY", true, "user elements are not run"},
       {"USER DEFINED FIELD", true, "user subroutines are not run"},
@@ -25,10 +24,6 @@ const std::vector<ForeignKeyword>& foreign_keywords() {
       {"CONTACT", true, "general contact is not run"},
       {"CONTACT INCLUSIONS", true, "general contact is not run"},
       {"CONTACT PROPERTY ASSIGNMENT", true, "general contact is not run"},
-      {"SURFACE INTERACTION", true, "contact is not run"},
-      {"SURFACE BEHAVIOR", true, "contact is not run"},
-      {"FRICTION", true, "contact is not run"},
-      {"COHESIVE BEHAVIOR", true, "surface-based cohesive contact is not run"},
       {"NGEN", true, "mesh generation is not implemented"},
       {"NFILL", true, "mesh generation is not implemented"},
       {"NCOPY", true, "mesh generation is not implemented"},
@@ -92,7 +87,19 @@ const std::vector<ForeignKeyword>& foreign_keywords() {
       {"CHANGE FRICTION", true, "contact is not run"},
       {"CLEARANCE", true, "contact is not run"},
       {"INITIAL CONDITIONS", true, "only TYPE=VELOCITY is run"},
-      // does not change the physics: a note
+      // does not change the physics: a note. Cards that only serve a feature reported where it
+      // is used (the state variables of a user material, the properties of a contact pair) are
+      // notes, so that a deck gets one error per use of what is missing, not one per card.
+      {"DEPVAR", false,
+       "state variables serve a user subroutine only; its card (*USER MATERIAL, ...) is the error"},
+      {"SURFACE INTERACTION", false,
+       "a contact property; the *CONTACT PAIR or *CONTACT that uses it is the error"},
+      {"SURFACE BEHAVIOR", false,
+       "a contact property; the *CONTACT PAIR or *CONTACT that uses it is the error"},
+      {"FRICTION", false,
+       "a contact property; the *CONTACT PAIR or *CONTACT that uses it is the error"},
+      {"COHESIVE BEHAVIOR", false,
+       "a contact property; the *CONTACT PAIR or *CONTACT that uses it is the error"},
       {"PREPRINT", false, "printing controls are not needed"},
       {"RESTART", false, "restart files are not written"},
       {"MONITOR", false, "progress monitoring is printed differently"},

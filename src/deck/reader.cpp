@@ -204,6 +204,7 @@ private:
   void h_end_assembly(const Card& c);
   void h_instance(const Card& c);
   void h_end_instance(const Card& c);
+  void model_level_card(const Card& c);
   void h_surface(const Card& c);
   void h_material(const Card& c);
   void h_elastic(const Card& c);
@@ -235,6 +236,7 @@ private:
 
   std::int32_t _scope = 0;
   bool _recording = false, _in_assembly = false, _in_instance = false, _seen_assembly = false;
+  bool _assembly_left_open = false; ///< a card of the model level inside *ASSEMBLY was reported
   std::string _part;
   std::map<std::string, PartDef> _parts;
   std::vector<std::string> _part_order;
@@ -460,6 +462,16 @@ void Reader::h_assembly(const Card& c) {
   if (_in_assembly) _diag.error(c.loc, c.title, "*ASSEMBLY inside *ASSEMBLY");
   if (_step >= 0) _diag.error(c.loc, c.title, "*ASSEMBLY inside *STEP");
   _in_assembly = _seen_assembly = true;
+  _assembly_left_open = false;
+}
+
+/// A card of the model level (a material, a step) inside the assembly: where its *END ASSEMBLY
+/// is most likely missing (deck 21 of the corpus). One error per assembly, at the first such
+/// card, not one more at each card after it.
+void Reader::model_level_card(const Card& c) {
+  if (!_in_assembly || _assembly_left_open) return;
+  _assembly_left_open = true;
+  _diag.error(c.loc, c.title, cat("*", c.keyword, " inside *ASSEMBLY (missing *END ASSEMBLY?)"));
 }
 
 void Reader::h_end_assembly(const Card& c) {
@@ -948,6 +960,7 @@ void Reader::h_surface(const Card& c) {
 
 // ---------------------------------------------------------------- materials
 void Reader::h_material(const Card& c) {
+  if (!_in_instance) model_level_card(c); // (a part's material is read again per instance)
   model::Material mat;
   if (!take_name(c, mat, false)) return;
   for (const auto& o : _m.materials)
@@ -1560,7 +1573,7 @@ void Reader::h_step(const Card& c) {
     _diag.error(c.loc, c.title, "*STEP inside *STEP (missing *END STEP?)");
     return;
   }
-  if (_in_assembly) _diag.error(c.loc, c.title, "*STEP inside *ASSEMBLY (missing *END ASSEMBLY?)");
+  model_level_card(c);
   model::Step s;
   s.loc = c.loc;
   const std::string* name = value(c, "NAME");

@@ -1,6 +1,7 @@
 #include "cleave/laws/cohesive.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace cleave::laws {
@@ -78,6 +79,7 @@ void set_initiation(const CohesiveParams::Initiation& ini, int n_shear, double t
   for (int i = 0; i <= n_shear; ++i) {
     if (!(v[i] > 0.0)) {
       out.error(Field::Initiation, cat(names[i], "=", fmt_g(v[i]), " must be positive"));
+      d0[i] = std::numeric_limits<double>::quiet_NaN(); // no onset: no energy check of this mode
       continue;
     }
     d0[i] = strain ? v[i] * t0 : v[i] / k[i];
@@ -116,8 +118,9 @@ void set_energies(const CohesiveParams::Evolution& ev, int n_shear, CohesiveLaw&
       out.error(Field::Evolution, cat("Gc=", fmt_g(gc[i]), " must be positive"));
       break;
     }
-    // Munjiza's G is the area under the softening branch alone: no lower bound.
-    if (ev.softening != Softening::Munjiza && !(gc[i] > g0[i]))
+    // Munjiza's G is the area under the softening branch alone: no lower bound. A mode whose
+    // stiffness or onset was refused (g0 not finite) has been reported already.
+    if (ev.softening != Softening::Munjiza && std::isfinite(g0[i]) && !(gc[i] > g0[i]))
       out.error(Field::Evolution,
                 cat("Gc=", fmt_g(gc[i]), " is below the elastic energy t0^2/(2K)=", fmt_g(g0[i]),
                     " at initiation (mode ", mode[i], ")"));

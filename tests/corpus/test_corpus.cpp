@@ -139,6 +139,6 @@ TEST_CASE("corpus: 21 gives clear errors") {
   CHECK(r->count("has no section") == 18);
   CHECK(r->count("degenerate: zero-area mid-surface; the top face is listed in the wrong order "
                  "(node 6 lies on node 4; Abaqus expects node 8 over node 4)") == 18);
-  CHECK(r->count("*STEP inside *ASSEMBLY (missing *END ASSEMBLY?)") == 1);
+  CHECK(r->count("*MATERIAL inside *ASSEMBLY (missing *END ASSEMBLY?)") == 1);
   CHECK(r->count("undefined element set ELEMENT6") == 1);
 }

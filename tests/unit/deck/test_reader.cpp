@@ -200,6 +200,57 @@ TEST_CASE("reader: unknown parameter with a hint, unsupported keywords by name")
   CHECK_FALSE(r->m.unhonoured[1].changes_physics);
 }
 
+TEST_CASE("reader: cards that only serve an unsupported feature are notes, its use the error") {
+  // The state variables of a user material and the properties of a contact pair: one error
+  // per use of what is missing (corpus decks 06-12, 21), not one per card.
+  auto r = read(mini("*MATERIAL, NAME=U\n*DEPVAR\n24,\n*USER MATERIAL, CONSTANTS=2\n1e-11, "
+                     "0.3\n*SURFACE INTERACTION, NAME=IP\n1.,\n*FRICTION\n0.,\n*SURFACE BEHAVIOR, "
+                     "PRESSURE-OVERCLOSURE=HARD\n*COHESIVE BEHAVIOR\n*SURFACE, NAME=A, "
+                     "TYPE=ELEMENT\n1, S1\n*SURFACE, NAME=B, TYPE=ELEMENT\n2, S1\n*CONTACT PAIR, "
+                     "INTERACTION=IP, SMALL SLIDING\nA, B\n"));
+  CHECK(r->errors() ==
+        std::vector<std::string>{
+            "t.inp:32: *USER MATERIAL, CONSTANTS=2: not supported: user materials (UMAT/VUMAT) "
+            "are not run",
+            "t.inp:44: *CONTACT PAIR, INTERACTION=IP, SMALL SLIDING: not supported: contact is not "
+            "run"});
+  CHECK(r->has("t.inp:30: note: *DEPVAR: not supported: state variables serve a user subroutine "
+               "only; its card (*USER MATERIAL, ...) is the error"));
+  for (const char* k :
+       {"t.inp:34: note: *SURFACE INTERACTION, NAME=IP", "t.inp:36: note: *FRICTION",
+        "t.inp:38: note: *SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=HARD",
+        "t.inp:39: note: *COHESIVE BEHAVIOR"}) {
+    CAPTURE(k);
+    CHECK(r->has(cat(k, ": not supported: a contact property; the *CONTACT PAIR or *CONTACT that "
+                        "uses it is the error")));
+  }
+}
+
+TEST_CASE("reader: a material or step inside *ASSEMBLY, once, at the first such card") {
+  // Corpus deck 21: no *END ASSEMBLY; its materials, contact and step follow the assembly's
+  // sets. The error names the first card of the model level, not one more at the step.
+  const std::string part =
+      "*PART, NAME=P\n*NODE\n1, 0, 0\n2, 1, 0\n3, 0, 1\n*ELEMENT, TYPE=CPS3, ELSET=ALL\n1, 1, "
+      "2, 3\n*SOLID SECTION, ELSET=ALL, MATERIAL=M\n*END PART\n"
+      "*ASSEMBLY, NAME=A\n*INSTANCE, NAME=P-1, PART=P\n*END INSTANCE\n";
+  auto r = read(part + "*NSET, NSET=S, INSTANCE=P-1\n1\n*MATERIAL, NAME=M\n*ELASTIC\n1, 0.2\n"
+                       "*MATERIAL, NAME=N\n*ELASTIC\n1, 0.2\n"
+                       "*STEP\n*STATIC\n*BOUNDARY\nS, 1, 2\n*END STEP\n");
+  CHECK(r->errors() == std::vector<std::string>{"t.inp:15: *MATERIAL, NAME=M: *MATERIAL inside "
+                                                "*ASSEMBLY (missing *END ASSEMBLY?)"});
+  // A step alone inside it (the material after *END ASSEMBLY is not the matter here)
+  auto s = read(part + "*STEP\n*STATIC\n*END STEP\n*END ASSEMBLY\n*MATERIAL, NAME=M\n"
+                       "*ELASTIC\n1, 0.2\n");
+  CHECK(s->errors() == std::vector<std::string>{
+                           "t.inp:13: *STEP: *STEP inside *ASSEMBLY (missing *END ASSEMBLY?)"});
+  // A part's material, read again at each *INSTANCE, is not taken for one in the assembly
+  auto p = read("*PART, NAME=P\n*NODE\n1, 0, 0\n*MATERIAL, NAME=M\n*ELASTIC\n1, 0.2\n*END "
+                "PART\n*ASSEMBLY, NAME=A\n*INSTANCE, NAME=P-1, PART=P\n*END INSTANCE\n"
+                "*END ASSEMBLY\n");
+  for (const auto& e : p->errors())
+    CHECK(e.find("inside *ASSEMBLY") == std::string::npos);
+}
+
 TEST_CASE("reader: *AMPLITUDE, *INITIAL CONDITIONS, *CLOAD") {
   auto r =
       read(mini("*AMPLITUDE, NAME=A1, TIME=TOTAL TIME\n0, 0, 1, 0.5, 2, 1\n3, 1\n"

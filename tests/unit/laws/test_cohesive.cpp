@@ -573,3 +573,22 @@ TEST_CASE("cohesive: construction gives the reasons and the input each is about"
   CHECK(el.reasons.empty());
   CHECK(cohesive_update(*el.law, {}, {1.0, 0, 0}, 0).t[0] == K);
 }
+
+TEST_CASE("cohesive: a refused stiffness or strength is reported once, not again by the energy "
+          "check") {
+  // Corpus deck 02 (2-D) with MAXS in place of its MAXPS: one strength (tn0) where MAXS reads
+  // two; the missing ts0 must not come back as "Gc below t0^2/(2K) = K/2" from a placeholder.
+  auto p = material(Criterion::MAXS, {N, 0, 0},
+                    energy(Softening::Linear, {GIc, GIIc, GIIc}, MixedMode::PowerLaw, 1.0));
+  p.n_shear = 1;
+  const auto ts0 = make_cohesive_law(p);
+  CHECK_FALSE(ts0.law);
+  REQUIRE(ts0.reasons.size() == 1);
+  CHECK(ts0.reasons[0].what == "ts0=0 must be positive");
+  // A zero shear stiffness (onset at infinity, elastic energy 0 * inf): that reason alone.
+  const auto kss = make_cohesive_law(
+      material(Criterion::QUADS, {N, S, S}, energy(Softening::Linear, {GIc}), {K, 0, K}));
+  CHECK_FALSE(kss.law);
+  REQUIRE(kss.reasons.size() == 1);
+  CHECK(kss.reasons[0].what == "Kss=0 must be positive");
+}
