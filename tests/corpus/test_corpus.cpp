@@ -2,9 +2,12 @@
 // skipped where absent (support/skip.hpp).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "../support/skip.hpp"
 #include "cleave/deck/deck.hpp"
@@ -85,60 +88,192 @@ TEST_CASE("corpus: 18 reports exactly its degenerate cohesive elements") {
   CHECK(r->diag.n_errors() == 21);
 }
 
-TEST_CASE("corpus: the others stop only on named unsupported features") {
-  NEED_CORPUS();
-  struct Case {
-    const char* deck;
-    std::set<std::string> keywords;
-  };
-  const std::vector<Case> cases = {
-      {"02_wjin33_rock_cpe4_coh2d4_maxps_static.inp",
-       {"*ELEMENT", "*DAMAGE INITIATION", "*MATERIAL"}},
-      {"06_mcmb_3elem_cpe4_coh2d4_maxs_static.inp",
-       {"*ELEMENT", "*DEPVAR", "*USER MATERIAL", "*MATERIAL"}},
-      // C3D8 + COH3D8 (zero thickness, Abaqus's order): only its bulk's user material stops it
-      {"07_mcmb_cuboid_c3d8_coh3d8_static.inp", {"*DEPVAR", "*USER MATERIAL", "*MATERIAL"}},
-      {"12_harsh_single_coh3d8_umat_2step.inp",
-       {"*ELEMENT", "*DEPVAR", "*USER MATERIAL", "*EQUATION", "*MATERIAL"}},
-      {"15_compdam_dcb3d_sc8r_coh3d8_explicit/test_DCB_3D_compdam.inp",
-       {"*ELEMENT", "*NGEN", "*NFILL", "*NCOPY", "*ELGEN", "*SHELL SECTION", "*DEPVAR",
-        "*USER MATERIAL", "*EQUATION", "*INITIAL CONDITIONS", "*ORIENTATION", "*NSET", "*ELSET",
-        "*COHESIVE SECTION", "*BOUNDARY", "*MATERIAL"}},
-  };
-  for (const auto& c : cases) {
-    CAPTURE(c.deck);
-    auto r = check(c.deck);
-    CHECK(r->diag.has_errors());
-    for (const auto& k : r->error_keywords()) {
-      CAPTURE(k);
-      CHECK(c.keywords.count(k) == 1);
+// ---- decks 02, 06, 07, 08, 10, 11, 12, 21: the exact errors, each at its line
+//
+// Each row is one error, or one per line first, first + step, ..., last: the card it is at
+// and a part of its message that names what is missing (a feature cleave lacks: the issue
+// that brings it in brackets) or wrong (a defect of the deck). A deck gives these errors and
+// no other: none for an element type cleave runs, none that follows from an earlier one.
+// Line numbers are cleave's, the file's lines with CRLF, LF or a lone CR as line ends.
+
+namespace {
+
+struct Expect {
+  int first;
+  const char* card; ///< the keyword of the card, e.g. "*USER MATERIAL"
+  const char* what; ///< a part of the message
+  int last = 0;     ///< 0: `first` only
+  int step = 1;
+};
+
+void expect_exactly(const std::string& rel, const std::vector<Expect>& table) {
+  auto r = check(rel);
+  const auto& all = r->diag.all();
+  std::vector<bool> used(all.size(), false);
+  std::size_t expected = 0;
+  for (const auto& e : table)
+    for (int line = e.first; line <= std::max(e.first, e.last); line += e.step) {
+      ++expected;
+      bool found = false;
+      for (std::size_t i = 0; i < all.size() && !found; ++i) {
+        const auto& d = all[i];
+        if (used[i] || d.severity != Severity::Error || d.loc.line != line) continue;
+        if (d.keyword.substr(0, d.keyword.find(',')) != e.card) continue;
+        if (d.message.find(e.what) == std::string::npos) continue;
+        used[i] = found = true;
+      }
+      if (!found)
+        FAIL_CHECK("missing: line " << line << ", " << std::string(e.card) << ": "
+                                    << std::string(e.what));
     }
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all[i].severity == Severity::Error && !used[i])
+      FAIL_CHECK("not in the table: " << r->diag.format(all[i]));
+  // every message names the deck's own file and a line of it
+  for (const auto& d : all)
+    if (d.severity == Severity::Error) {
+      CHECK(d.loc.line > 0);
+      CHECK(fs::path(r->diag.file_path(d.loc)).filename() == fs::path(rel).filename());
+    }
+  CHECK(r->diag.n_errors() == expected);
+}
+
+constexpr const char* umat = "user materials (UMAT/VUMAT) are not run"; // issue 16
+constexpr const char* contact = "contact is not run";                   // issue 14
+constexpr const char* equation = "linear constraints are not applied";  // issue 15
+
+} // namespace
+
+TEST_CASE("corpus 02 (CPE4 + COH2D4, rock) stops only at its XFEM criterion MAXPS") {
+  NEED_CORPUS();
+  // A defect of the deck: MAXPS is an XFEM criterion, not one of cohesive elements. With MAXS
+  // in its place the deck would also need the shear strength (its one value is tn0); given
+  // that, it checks cleanly. The deck's 125 lone CRs (inside data lines of its sets) count as
+  // line ends, as VS Code and Python count them; grep -n and vim do not (line 11382 there).
+  expect_exactly("02_wjin33_rock_cpe4_coh2d4_maxps_static.inp",
+                 {{11507, "*DAMAGE INITIATION",
+                   "CRITERION=MAXPS is an XFEM criterion, not valid for cohesive elements"}});
+}
+
+TEST_CASE("corpus 06 (CPE4 + COH2D4, three elements) stops only at its user material") {
+  NEED_CORPUS();
+  // The bulk is a dummy *USER MATERIAL (constants 1e-11, 0.3), a stand-in for the phase-field
+  // user element of its authors; its *DEPVAR is a note. With an *ELASTIC in its place the deck
+  // checks and runs to the end.
+  expect_exactly("06_mcmb_3elem_cpe4_coh2d4_maxs_static.inp", {{129, "*USER MATERIAL", umat}});
+}
+
+TEST_CASE("corpus 07 (C3D8 + COH3D8, cuboid) stops only at its user material") {
+  NEED_CORPUS();
+  // As 06, in 3-D: with an *ELASTIC bulk it checks and runs to the end.
+  expect_exactly("07_mcmb_cuboid_c3d8_coh3d8_static.inp", {{127, "*USER MATERIAL", umat}});
+  auto r = check("07_mcmb_cuboid_c3d8_coh3d8_static.inp");
+  REQUIRE(r->m.blocks.size() == 2);
+  CHECK(r->m.blocks[0].type == model::ElementType::C3D8);
+  CHECK(r->m.blocks[1].type == model::ElementType::COH3D8);
+}
+
+TEST_CASE("corpus 08 (CPE4 + COH2D4, bi-material) stops only at its constraints and user "
+          "material") {
+  NEED_CORPUS();
+  // The two *EQUATION tie dof 2 of the bottom and top edges to the reference nodes RP1 and RP2,
+  // which carry the prescribed displacements: without them nothing loads the mesh (with an
+  // *ELASTIC bulk and no equations it runs, and does no work). Its bulk is the dummy user
+  // material of 06. Its *BOUNDARY on dof 6 of solid nodes is ignored with a note when run.
+  expect_exactly("08_mcmb_bimaterial_cpe4_coh2d4_static.inp", {{32483, "*EQUATION", equation},
+                                                               {32488, "*EQUATION", equation},
+                                                               {32515, "*USER MATERIAL", umat}});
+}
+
+TEST_CASE("corpus 10 (CPE4I + COH2D4, ENF) stops only at its user material and contact") {
+  NEED_CORPUS();
+  // The cohesive law is a user material (8 constants: K, tn0, ts0, tt0, GIc, GIIc, GIIIc, the
+  // BK exponent, as 09's built-in cards in comments); the contact pair keeps the arms from
+  // overlapping on the precrack. Its *SURFACE INTERACTION, *FRICTION and *SURFACE BEHAVIOR
+  // are notes. With QUADS + BK and without contact it checks cleanly (the arms may then pass
+  // through each other).
+  expect_exactly("10_harsh_enf_cpe4i_coh2d4_umat_static.inp",
+                 {{24429, "*USER MATERIAL", umat}, {24454, "*CONTACT PAIR", contact}});
+}
+
+TEST_CASE("corpus 11 (CPE4I + COH2D4 + R2D2, MMB) stops only at its rigid lever, constraints, "
+          "user material and contact") {
+  NEED_CORPUS();
+  // The MMB lever is a rigid body of R2D2 elements, tied to the beam by *MPC and *EQUATION;
+  // they carry the load. Without the lever, the sets of its elements would refer to elements
+  // that are not there.
+  expect_exactly("11_harsh_mmb_cpe4i_coh2d4_r2d2_umat_static.inp",
+                 {{23675, "*ELEMENT", "element type R2D2 is not supported yet (111 elements"},
+                  {23837, "*RIGID BODY", "rigid bodies are not supported"},
+                  {23839, "*MPC", "multi-point constraints are not applied"},
+                  {23842, "*EQUATION", equation},
+                  {23857, "*USER MATERIAL", umat},
+                  {23880, "*CONTACT PAIR", contact},
+                  {23883, "*CONTACT PAIR", contact}});
+}
+
+TEST_CASE("corpus 12 (one COH3D8, two steps) stops only at its user material and constraint") {
+  NEED_CORPUS();
+  // The *EQUATION ties the upper nodes to the control node that is pulled: without it nothing
+  // loads the element (with a built-in law and no equation it runs, and does no work).
+  expect_exactly("12_harsh_single_coh3d8_umat_2step.inp",
+                 {{39, "*USER MATERIAL", umat}, {44, "*EQUATION", equation}});
+}
+
+TEST_CASE("corpus 21 (C3D8R + COH3D8, malformed) gives its defects and its contact pairs") {
+  NEED_CORPUS();
+  // Defects: no *END ASSEMBLY (the first card that cannot be in it is *MATERIAL, line 346),
+  // COH3D8 without a section whose top faces are listed reversed (6 over 4, 8 over 2), 36
+  // surfaces on element sets ELEMENTn that no card defines, an XFEM criterion. Missing: 18
+  // contact pairs. Besides: *End Instance** (a warning).
+  expect_exactly(
+      "21_wjin33_c3d8r_coh3d8_static_MALFORMED.inp",
+      {{223, "*ELEMENT", "has no section", 240},
+       {223, "*ELEMENT",
+        "degenerate: zero-area mid-surface; the top face is listed in the wrong order (node 6 "
+        "lies on node 4; Abaqus expects node 8 over node 4)",
+        240},
+       {272, "*SURFACE", "undefined element set ELEMENT", 342, 2},
+       {346, "*MATERIAL", "*MATERIAL inside *ASSEMBLY (missing *END ASSEMBLY?)"},
+       {353, "*DAMAGE INITIATION", "CRITERION=MAXPS is an XFEM criterion"},
+       {367, "*CONTACT PAIR", contact, 401, 2}});
+  auto r = check("21_wjin33_c3d8r_coh3d8_static_MALFORMED.inp");
+  bool glued = false;
+  for (const auto& d : r->diag.all())
+    glued = glued || (d.severity == Severity::Warning && d.loc.line == 250 &&
+                      d.message.find("glued to the keyword line") != std::string::npos);
+  CHECK(glued);
+}
+
+TEST_CASE("corpus: 15 stops only on named unsupported features, 01 checks cleanly") {
+  NEED_CORPUS();
+  // 15 (CompDam, SC8R + COH3D8, mesh generation): the cards it stops at, not yet by line
+  // (*DEPVAR is a note now; *ORIENTATION, *COHESIVE SECTION and *MATERIAL no longer occur, are
+  // still allowed)
+  const std::set<std::string> keywords = {"*ELEMENT",
+                                          "*NGEN",
+                                          "*NFILL",
+                                          "*NCOPY",
+                                          "*ELGEN",
+                                          "*SHELL SECTION",
+                                          "*USER MATERIAL",
+                                          "*EQUATION",
+                                          "*INITIAL CONDITIONS",
+                                          "*NSET",
+                                          "*ELSET",
+                                          "*BOUNDARY",
+                                          "*ORIENTATION",
+                                          "*COHESIVE SECTION",
+                                          "*MATERIAL"};
+  auto r15 = check("15_compdam_dcb3d_sc8r_coh3d8_explicit/test_DCB_3D_compdam.inp");
+  CHECK(r15->diag.has_errors());
+  for (const auto& k : r15->error_keywords()) {
+    CAPTURE(k);
+    CHECK(keywords.count(k) == 1);
   }
-  auto r07 = check("07_mcmb_cuboid_c3d8_coh3d8_static.inp");
-  REQUIRE(r07->m.blocks.size() == 2);
-  CHECK(r07->m.blocks[1].type == model::ElementType::COH3D8);
-  CHECK(r07->count("COH3D8") == 0); // no message about its cohesive element
   // 01 (CPS4R + COH2D4) reads cleanly since CPS4R runs (test_corpus_runs.cpp runs it)
   auto r = check("01_chenyizhou_cps4r_coh2d4_static.inp");
   CHECK(r->diag.n_errors() == 0);
   CHECK(r->m.find_material("COHESIVE") != nullptr);
   CHECK(r->m.find_node_set("STEEL-1.SET-5") != nullptr);
-}
-
-TEST_CASE("corpus: 21 gives clear errors") {
-  NEED_CORPUS();
-  auto r = check("21_wjin33_c3d8r_coh3d8_static_MALFORMED.inp");
-  bool glued = false;
-  for (const auto& d : r->diag.all())
-    glued = glued ||
-            (d.loc.line == 250 && d.message.find("glued to the keyword line") != std::string::npos);
-  CHECK(glued);
-  // its 18 COH3D8 are read, have no section, and list their top face reversed (zero thickness:
-  // node 6 on node 4, 8 on 2)
-  CHECK(r->count("element type COH3D8 is not supported yet") == 0);
-  CHECK(r->count("has no section") == 18);
-  CHECK(r->count("degenerate: zero-area mid-surface; the top face is listed in the wrong order "
-                 "(node 6 lies on node 4; Abaqus expects node 8 over node 4)") == 18);
-  CHECK(r->count("*MATERIAL inside *ASSEMBLY (missing *END ASSEMBLY?)") == 1);
-  CHECK(r->count("undefined element set ELEMENT6") == 1);
 }
