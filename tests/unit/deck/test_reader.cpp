@@ -37,7 +37,7 @@ TEST_CASE("reader: element types, unsupported and unknown") {
   CHECK(r->has("t.inp:6: *ELEMENT, TYPE=CAX4R: element type CAX4R is not supported yet (1 "
                "elements; cleave runs "
                "CPS3, CPE3, C3D4, COH2D4, COH3D6, CPS4, CPE4, CPS4R, CPE4R, C3D8, C3D8R, CPS4I, "
-               "CPE4I, C3D8I, COH3D8)"));
+               "CPE4I, C3D8I, COH3D8, C3D6)"));
   CHECK(r->has("t.inp:8: *ELEMENT, TYPE=CPS33: unknown element type CPS33 (did you mean CPS3?)"));
   CHECK(r->m.unsupported_elements.at("CAX4R") == 1);
 }
