@@ -31,6 +31,27 @@ double hourglass_base(int dim, int m, int a) {
   }
 }
 
+/// hourglass_base as compile-time constants (+-1) for the vectorised kernel:
+/// kHourglassSign<DIM>[m][a].
+template <int DIM> struct HourglassSigns { double s[DIM == 2 ? 1 : 4][DIM == 2 ? 4 : 8]; };
+template <int DIM> constexpr HourglassSigns<DIM> make_hourglass_signs() {
+  constexpr double c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                              {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+  HourglassSigns<DIM> h{};
+  for (int a = 0; a < (DIM == 2 ? 4 : 8); ++a) {
+    if constexpr (DIM == 2) {
+      h.s[0][a] = c[a][0] * c[a][1];
+    } else {
+      h.s[0][a] = c[a][1] * c[a][2];
+      h.s[1][a] = c[a][0] * c[a][2];
+      h.s[2][a] = c[a][0] * c[a][1];
+      h.s[3][a] = c[a][0] * c[a][1] * c[a][2];
+    }
+  }
+  return h;
+}
+template <int DIM> constexpr HourglassSigns<DIM> kHourglassSign = make_hourglass_signs<DIM>();
+
 /// The shear modulus a reduced element's hourglass stiffness scales with: the mean of the
 /// shear diagonal of the Voigt stiffness.
 double shear_modulus(const SolidStiffness& k, int dim) {
@@ -175,10 +196,13 @@ void SolidBlock::iso_setup(const double* x) {
     double sum = full ? gsum * iv : bb; // sum_a |grad N_a|^2: point-weighted mean or centroid
     if (!full) {
       // gamma_m = h_m - (h_m . x_i) b_i: orthogonal to the constant and linear fields
+      double hxe[12];
       double* gam = &_gam[e * static_cast<std::size_t>(_nh * npe)];
       double gg = 0.0;
       for (int m = 0; m < _nh; ++m) {
-        double hx[3] = {};
+        double* hx = &hxe[m * 3];
+        for (int i = 0; i < 3; ++i)
+          hx[i] = 0.0;
         for (int a = 0; a < npe; ++a)
           for (int i = 0; i < d; ++i)
             hx[i] += hourglass_base(d, m, a) * X[a][i];
@@ -209,20 +233,23 @@ void SolidBlock::iso_setup(const double* x) {
         }
       }
       if (_k.wave_modulus > 0.0 && V > 0.0) sum += kb * gg / (_k.wave_modulus * V);
+      // the chunked copy of h_m . x for the vectorised kernel
+      constexpr auto W = static_cast<std::size_t>(kChunk);
+      const auto nhx = static_cast<std::size_t>(_nh * d);
+      if (e == 0) _hx_c.assign((n + W - 1) / W * nhx * W, 0.0);
+      for (int m = 0; m < _nh; ++m)
+        for (int j = 0; j < d; ++j)
+          _hx_c[((e / W) * nhx + static_cast<std::size_t>(m * d + j)) * W + e % W] = hxe[m * 3 + j];
     }
     _le[e] = sum > 0.0 ? 2.0 / std::sqrt(npe * sum) : 0.0;
   }
-  if (!full) { // the chunked copies of the vectorised kernel
+  if (!full) { // the chunked copy of the mean gradients for the vectorised kernel
     constexpr auto W = static_cast<std::size_t>(kChunk);
-    const std::size_t nc = (n + W - 1) / W, nh = static_cast<std::size_t>(_nh * npe);
+    const std::size_t nc = (n + W - 1) / W;
     _bm_c.assign(nc * nd * W, 0.0);
-    _gam_c.assign(nc * nh * W, 0.0);
-    for (std::size_t e = 0; e < n; ++e) {
+    for (std::size_t e = 0; e < n; ++e)
       for (std::size_t k = 0; k < nd; ++k)
         _bm_c[((e / W) * nd + k) * W + e % W] = _bm[e * nd + k];
-      for (std::size_t k = 0; k < nh; ++k)
-        _gam_c[((e / W) * nh + k) * W + e % W] = _gam[e * nh + k];
-    }
   }
 }
 
@@ -231,6 +258,13 @@ void SolidBlock::iso_setup(const double* x) {
 /// control at weight `kw`, no bulk or hourglass viscosity (iso_force runs those per element).
 /// `lane` is set to an element found inverted (NLGEOM). Measured reason (docs/benchmarks.md):
 /// one element at a time, C3D8R ran at an eighth of C3D4's rate.
+///
+/// The hourglass vectors are not stored here: with gamma_m = h_m - (h_m . x_j) b_j and the
+/// gradient H_ij = sum_a u_ai b_aj already at hand,
+///   q_mi = sum_a h_ma u_ai - sum_j (h_m . x_j) H_ij,
+///   f_ai = sum_j (V P_ij - Q_ij) b_aj + k sum_m q_mi h_ma,   Q_ij = k sum_m q_mi (h_m . x_j),
+/// where h_ma = +-1 (the base vectors): the same forces as reduced_force for 12 values of
+/// h . x per element instead of 32 of gamma, and sign additions in place of multiplications.
 template <int DIM, int NPE, bool NLGEOM>
 void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::span<double> f,
                                double kw, double& se, double& hg, int& lane) const {
@@ -238,8 +272,10 @@ void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::sp
   const auto n = static_cast<std::size_t>(_n);
   const std::size_t e0 = c * W;
   const double* bm = &_bm_c[c * ND * W];
-  const double* gam = &_gam_c[c * NH * NPE * W];
+  const double* hxc = &_hx_c[c * NH * DIM * W];
   const double* C = _k.c.data();
+  const bool iso3 = DIM == 3 && _iso;
+  const double lam = _lambda, mu = _mu;
   alignas(64) double ue[ND][W], fe[ND][W], H[DIM][DIM][W], V[W], K[W];
   std::size_t node[NPE][W];
   for (int a = 0; a < NPE; ++a)
@@ -283,13 +319,24 @@ void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::sp
       ev[v][l] = e;
     }
   }
-  for (int r = 0; r < NV; ++r) {
+  if (iso3) { // S = lambda tr(E) I + 2 mu E
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
-      double acc = 0.0;
-      for (int q = 0; q < NV; ++q)
-        acc += C[r * NV + q] * ev[q][l];
-      sv[r][l] = acc;
+      const double tr = lam * (ev[0][l] + ev[1][l] + ev[2][l]);
+      for (int v = 0; v < 3; ++v)
+        sv[v][l] = tr + 2.0 * mu * ev[v][l];
+      for (int v = 3; v < NV; ++v)
+        sv[v][l] = mu * ev[v][l];
+    }
+  } else {
+    for (int r = 0; r < NV; ++r) {
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        double acc = 0.0;
+        for (int q = 0; q < NV; ++q)
+          acc += C[r * NV + q] * ev[q][l];
+        sv[r][l] = acc;
+      }
     }
   }
   for (int v = 0; v < NV; ++v) {
@@ -299,6 +346,36 @@ void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::sp
       S[i][j][l] = S[j][i][l] = sv[v][l];
     }
   }
+  // hourglass amplitudes q_mi (times k), and Q_ij
+  constexpr auto& hs = kHourglassSign<DIM>.s;
+  alignas(64) double q[NH][DIM][W], kq[NH][DIM][W], Q[DIM][DIM][W];
+  for (int m = 0; m < NH; ++m)
+    for (int i = 0; i < DIM; ++i) {
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        double acc = 0.0;
+        for (int a = 0; a < NPE; ++a)
+          acc += hs[m][a] * ue[a * DIM + i][l];
+        for (int j = 0; j < DIM; ++j)
+          acc -= hxc[(m * DIM + j) * W + l] * H[i][j][l];
+        q[m][i][l] = acc;
+        kq[m][i][l] = K[l] * acc;
+      }
+    }
+  for (int m = 0; m < NH; ++m)
+    for (int i = 0; i < DIM; ++i)
+      for (int l = 0; l < W; ++l)
+        hg += 0.5 * kq[m][i][l] * q[m][i][l];
+  for (int i = 0; i < DIM; ++i)
+    for (int j = 0; j < DIM; ++j) {
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        double acc = 0.0;
+        for (int m = 0; m < NH; ++m)
+          acc += kq[m][i][l] * hxc[(m * DIM + j) * W + l];
+        Q[i][j][l] = acc;
+      }
+    }
   for (int i = 0; i < DIM; ++i)
     for (int j = 0; j < DIM; ++j) {
 #pragma omp simd
@@ -307,7 +384,7 @@ void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::sp
         if constexpr (NLGEOM)
           for (int k = 0; k < DIM; ++k)
             acc += H[i][k][l] * S[k][j][l];
-        P[i][j][l] = acc; // first Piola-Kirchhoff F S (small strain: the stress)
+        P[i][j][l] = V[l] * acc - Q[i][j][l]; // V F S (small strain: V S) less the hourglass part
       }
     }
   if constexpr (NLGEOM)
@@ -325,26 +402,10 @@ void SolidBlock::reduced_chunk(std::size_t c, std::span<const double> u, std::sp
         double acc = 0.0;
         for (int j = 0; j < DIM; ++j)
           acc += P[i][j][l] * bm[(a * DIM + j) * W + l];
-        fe[a * DIM + i][l] = V[l] * acc;
+        for (int m = 0; m < NH; ++m)
+          acc += hs[m][a] * kq[m][i][l];
+        fe[a * DIM + i][l] = acc;
       }
-    }
-  for (int m = 0; m < NH; ++m)
-    for (int i = 0; i < DIM; ++i) {
-      alignas(64) double q[W];
-#pragma omp simd
-      for (int l = 0; l < W; ++l) {
-        double acc = 0.0;
-        for (int a = 0; a < NPE; ++a)
-          acc += ue[a * DIM + i][l] * gam[(m * NPE + a) * W + l];
-        q[l] = acc;
-      }
-      for (int a = 0; a < NPE; ++a) {
-#pragma omp simd
-        for (int l = 0; l < W; ++l)
-          fe[a * DIM + i][l] += K[l] * q[l] * gam[(m * NPE + a) * W + l];
-      }
-      for (int l = 0; l < W; ++l)
-        hg += 0.5 * K[l] * q[l] * q[l];
     }
   for (int l = 0; l < W; ++l)
     for (int a = 0; a < NPE; ++a)

@@ -213,11 +213,12 @@ private:
   HourglassControl _hgc;
   bool _viscous_on = false; ///< explicit steps: the viscous hourglass share acts
   std::vector<double> _chg; ///< reduced: viscous hourglass coefficient per element (share 1)
-  /// reduced: the mean gradients and hourglass vectors again, in chunks of kChunk elements with
-  /// the element in the last index ([((e/W)*npe*dim + k)*W + e%W], W = kChunk), for the
-  /// vectorised kernel
+  /// reduced: the mean gradients and h_m . x_j (the hourglass base vectors times the node
+  /// coordinates) in chunks of kChunk elements with the element in the last index
+  /// ([((e/W)*npe*dim + k)*W + e%W], [((e/W)*nh*dim + m*dim + j)*W + e%W], W = kChunk), for
+  /// the vectorised kernel
   static constexpr int kChunk = 8;
-  std::vector<double> _bm_c, _gam_c;
+  std::vector<double> _bm_c, _hx_c;
   std::vector<double> _gq;     ///< full: dN_a/dX_j per point [((e*nq + q)*npe + a)*dim + j]
   std::vector<double> _wq;     ///< full: det J x weight (x thickness) [e*nq + q]
   std::vector<double> _bm;     ///< element-mean gradient (1/V) int dN_a/dX_j [(e*npe + a)*dim + j]
