@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Writes the elastic C3D4 deck that bench/run-benchmarks gives to both cleave and CalculiX.
+"""Writes the elastic C3D4 (or C3D8R) deck that bench/run-benchmarks gives to both cleave and
+CalculiX.
 
-usage: make_c3d4_deck.py OUT.inp N INCREMENTS [ccx|abaqus]
-A box of N^3 unit cubes (mm), six C3D4 each, steel, face x = 0 fixed, a load on face x = N;
+usage: make_c3d4_deck.py OUT.inp N INCREMENTS [ccx|abaqus] [C3D4|C3D8R] [DT]
+A box of N^3 unit cubes (mm), six C3D4 each (or one C3D8R), steel, face x = 0 fixed, a load on
+face x = N; DT (default 1e-8 s) the increment;
 *DYNAMIC, EXPLICIT over INCREMENTS increments of DT = 1e-8 s. The two dialects differ only
 in how the increment is fixed: Abaqus/cleave take DIRECT USER CONTROL; ccx 2.20 always takes
 its own stable increment (1.0008e-8 s for this mesh, printed as "SELECTED time increment"),
@@ -13,7 +15,10 @@ import sys
 
 out, n, incs = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 dialect = sys.argv[4] if len(sys.argv) > 4 else "abaqus"
-dt = 1.0e-8  # s; just below ccx's stable increment for the 1 mm steel tetrahedra
+etype = sys.argv[5].upper() if len(sys.argv) > 5 else "C3D4"
+# s; C3D4: just below ccx's stable increment for the 1 mm steel tetrahedra; C3D8R: give ccx's
+# own ("SELECTED time increment"), which run-benchmarks reads from a first ccx run
+dt = float(sys.argv[6]) if len(sys.argv) > 6 else 1.0e-8
 
 
 def nid(i, j, k):
@@ -27,16 +32,22 @@ def pos(b):
     return (b & 1, (b >> 1) & 1, (b >> 2) & 1)
 
 
-lines = ["*HEADING", "cleave benchmark: elastic C3D4 box, fixed-increment explicit dynamics", "*NODE"]
+lines = ["*HEADING", f"cleave benchmark: elastic {etype} box, fixed-increment explicit dynamics", "*NODE"]
 for k in range(n + 1):
     for j in range(n + 1):
         for i in range(n + 1):
             lines.append(f"{nid(i, j, k)}, {i}., {j}., {k}.")
-lines.append("*ELEMENT, TYPE=C3D4, ELSET=ALL")
+lines.append(f"*ELEMENT, TYPE={etype}, ELSET=ALL")
 e = 1
 for k in range(n):
     for j in range(n):
         for i in range(n):
+            if etype == "C3D8R":
+                ids = [nid(i + di, j + dj, k + dk) for dk in (0, 1)
+                       for (di, dj) in ((0, 0), (1, 0), (1, 1), (0, 1))]
+                lines.append(f"{e}, " + ", ".join(map(str, ids)))
+                e += 1
+                continue
             for p in paths:
                 v = [0, *p]
                 a, b, c, d = (pos(x) for x in v)

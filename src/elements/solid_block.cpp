@@ -631,6 +631,33 @@ SolidSums SolidBlock::force_3d_nlgeom(std::span<const double> u, std::span<const
   return run_schedule<SolidSums>(_sched, range, MergeSolidSums{});
 }
 
+void SolidBlock::mean_deformation_gradients(std::span<const double> u, std::span<double> F) const {
+  const auto n = static_cast<std::size_t>(_n), d = static_cast<std::size_t>(_dim),
+             npe = static_cast<std::size_t>(_npe);
+  for (std::size_t e = 0; e < n; ++e) {
+    double* f = &F[9 * e];
+    for (std::size_t k = 0; k < 9; ++k)
+      f[k] = k % 4 == 0 ? 1.0 : 0.0;
+    for (std::size_t a = 0; a < npe; ++a) {
+      const auto k = static_cast<std::size_t>(_node[a * n + e]) * d;
+      for (std::size_t j = 0; j < d; ++j) {
+        double g; // dN_a/dX_j
+        if (_isoparametric) {
+          g = _bm[(e * npe + a) * d + j];
+        } else if (a > 0) {
+          g = _dndx[((a - 1) * d + j) * n + e];
+        } else { // node 1: minus the sum of the others
+          g = 0.0;
+          for (std::size_t b = 1; b < npe; ++b)
+            g -= _dndx[((b - 1) * d + j) * n + e];
+        }
+        for (std::size_t i = 0; i < d; ++i)
+          f[3 * i + j] += u[k + i] * g;
+      }
+    }
+  }
+}
+
 void SolidBlock::element_output(std::span<const double> u, bool nlgeom, std::span<double> stress,
                                 std::span<double> strain, std::span<double> volume,
                                 std::span<double> energy) const {

@@ -21,23 +21,18 @@ std::vector<std::string> stress_components(int dim, char letter) {
   return c;
 }
 
-/// The logarithmic strain LE = ln V = 0.5 ln(F F^T) of each simplex, in global axes, with
-/// F = dx/dX from the element's edges.
-void log_strain(const elements::SolidBlock& blk, const std::vector<double>& x0,
-                const std::vector<double>& u, int dim, std::span<double> le) {
-  const auto d = static_cast<std::size_t>(dim);
+/// The logarithmic strain LE = ln V = 0.5 ln(F F^T) of each element, in global axes, with F
+/// the element's volume-mean deformation gradient (a simplex's constant one).
+void log_strain(const elements::SolidBlock& blk, const std::vector<double>& u, int dim,
+                std::span<double> le) {
   const std::size_t nc = static_cast<std::size_t>(elements::SolidBlock::n_stress_components(dim));
+  std::vector<double> Fs(9 * static_cast<std::size_t>(blk.size()));
+  blk.mean_deformation_gradients(u, Fs);
   for (std::int32_t r = 0; r < blk.size(); ++r) {
-    Eigen::Matrix3d X = Eigen::Matrix3d::Identity(), x = Eigen::Matrix3d::Identity();
-    const auto k0 = static_cast<std::size_t>(blk.node(r, 0));
-    for (std::size_t a = 1; a <= d; ++a)
-      for (std::size_t i = 0; i < d; ++i) {
-        const auto k = static_cast<std::size_t>(blk.node(r, static_cast<int>(a)));
-        const auto ii = static_cast<Eigen::Index>(i), aa = static_cast<Eigen::Index>(a - 1);
-        X(ii, aa) = x0[3 * k + i] - x0[3 * k0 + i];
-        x(ii, aa) = X(ii, aa) + u[k * d + i] - u[k0 * d + i];
-      }
-    const Eigen::Matrix3d F = x * X.inverse();
+    Eigen::Matrix3d F;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        F(i, j) = Fs[9 * static_cast<std::size_t>(r) + static_cast<std::size_t>(3 * i + j)];
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
     es.computeDirect(F * F.transpose());
     Eigen::Vector3d l = es.eigenvalues();
@@ -73,8 +68,7 @@ template <class Block> ElementSource source_of(const Block& blk, bool cohesive) 
   return src;
 }
 
-ElementSource solid_source(const elements::SolidBlock& blk, const builder::Discretization& disc,
-                           const State& s) {
+ElementSource solid_source(const elements::SolidBlock& blk, const State& s) {
   ElementSource src = source_of(blk, false);
   const int dim = model::dimension(blk.type());
   src.variables = {{"S", stress_components(dim, 'S')},
@@ -86,14 +80,14 @@ ElementSource solid_source(const elements::SolidBlock& blk, const builder::Discr
                    {"ELSE", {}}};
   for (auto& c : src.variables[2].components)
     c.insert(0, 1, 'L');
-  src.evaluate = [&blk, &disc, &s, dim](const output::Snapshot& snap, const ElementOut& out) {
+  src.evaluate = [&blk, &s, dim](const output::Snapshot& snap, const ElementOut& out) {
     const auto S = out("S"), E = out("E");
     blk.element_output(s.u, snap.nlgeom, S, E, out("EVOL"), out("ELSE"));
     const auto ns = static_cast<std::size_t>(elements::SolidBlock::n_stress_components(dim));
     von_mises(S, ns, out("MISES"));
     const auto LE = out("LE");
     if (snap.nlgeom)
-      log_strain(blk, disc.x0, s.u, dim, LE);
+      log_strain(blk, s.u, dim, LE);
     else
       std::copy(E.begin(), E.end(), LE.begin());
     const auto st = out("STATUS");
@@ -158,7 +152,7 @@ void register_sources(const builder::Discretization& disc, const State& s, outpu
   out.nodal.push_back(nodal("CF", s.cf, disc.dim));
   out.nodal.push_back(nodal("COORD", s.u, disc.dim, &disc.x0));
   for (const auto& b : disc.solids)
-    out.elements.push_back(solid_source(b, disc, s));
+    out.elements.push_back(solid_source(b, s));
   for (const auto& b : disc.cohesive)
     out.elements.push_back(cohesive_source(b));
   const Energies& E = s.energy;

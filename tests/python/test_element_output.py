@@ -81,6 +81,17 @@ class QuadsAndBricks(unittest.TestCase):
                 # EVOL: the current volume; the bar is stretched a little (NLGEOM)
                 self.assertGreater(cdata["EVOL"][0].sum(), volume)
                 self.assertLess(cdata["EVOL"][0].sum(), 1.01 * volume)
+                # LE = ln V of the element's mean F: finite, and its volumetric part is ln of
+                # the volume ratio (the trace of ln V is ln det F, exactly for the mean F)
+                le = cdata["LE"][0]
+                self.assertTrue(np.all(np.isfinite(le)), f"{etype}: LE is not finite")
+                self.assertGreater(le[:, 0].max(), 1e-5)  # stretched along x
+                if n_stress == 6:
+                    # EVOL is the element's current volume; the trace of LE is ln det of its
+                    # mean F, close to ln(EVOL / V0) for these nearly affine elements
+                    np.testing.assert_allclose(le[:, 0] + le[:, 1] + le[:, 2],
+                                               np.log(cdata["EVOL"][0] * len(le) / volume),
+                                               atol=1e-5)
             names = (out / f"{job}_history.csv").read_text().splitlines()[0].split(",")
             self.assertIn("ALLAE", names)
             rows = np.loadtxt(out / f"{job}_history.csv", delimiter=",", skiprows=1, ndmin=2)

@@ -132,6 +132,10 @@ public:
                       std::span<double> strain, std::span<double> volume,
                       std::span<double> energy = {}) const;
   static int n_stress_components(int dim) { return dim == 2 ? 4 : 6; }
+  /// The element's volume-mean deformation gradient F = I + sum_a u_a (x) b_a, b_a the mean
+  /// gradient of N_a (the constant gradient of a simplex), 9 values per element, row-major;
+  /// 2-D: F33 = 1. (The logarithmic strain LE of the output is taken from it.)
+  void mean_deformation_gradients(std::span<const double> u, std::span<double> F) const;
 
   /// Explicit steps switch the viscous hourglass forces on (they act on the velocities);
   /// static steps run the stiffness form alone, at its full weight.
