@@ -381,6 +381,76 @@ class Delamination(unittest.TestCase):
                     self.assertEqual(r["elements"], {etype: len(md.blocks[0].labels),
                                                      "COH2D4": len(coh)})
 
+    def test_brick_arms(self):
+        # --element C3D8 / C3D8R / C3D8I: structured bricks (3-D implied), positive volumes
+        # adding up to the arms' volume; a row of zero-thickness COH3D8, node i+4 over node i,
+        # bottom face 1-2-3-4 on the lower arm and counter-clockwise seen from the upper one,
+        # covering exactly (L - a0) b; --width-elements bricks across the width; the ENF's
+        # closed pre-crack row; `cleave check` accepts every deck as it is
+        L, h, a0, b, nz = 100.0, 1.5, 30.0, 20.0, 3
+        for etype, specimen in (("C3D8R", "dcb"), ("C3D8", "dcb"), ("C3D8I", "enf"), ("C3D8R", "mmb")):
+            with self.subTest(etype=etype, specimen=specimen):
+                path, text = gen_raw("gen-delamination", "--preset", "isotropic-alfano",
+                                     "--specimen", specimen, "--element", etype, "--size", 1.0,
+                                     "--precrack-size", 2.0, "--arm-elements", 2,
+                                     "--width-elements", nz, "--stabilization", 3e-5,
+                                     *(["--explicit"] if specimen == "mmb" else []))
+                md = cd.read_mesh(path)
+                types = [blk.type for blk in md.blocks]
+                self.assertEqual(types, [etype, "COH3D8"] + (["COH3D8"] if specimen == "enf" else []))
+                length = L if specimen == "dcb" else {"enf": 101.6, "mmb": 100.8}[specimen]
+                crack = {"dcb": a0, "enf": 39.3, "mmb": 25.4}[specimen]
+                pos = {int(lab): i for i, lab in enumerate(md.node_labels)}
+                X = md.coords[np.vectorize(pos.get)(md.blocks[0].connectivity)]
+                # volume: 2x2x2 Gauss points of the trilinear map (every Jacobian positive)
+                vol = 0.0
+                for g in np.array(np.meshgrid(*[[-1, 1]] * 3, indexing="ij")).reshape(3, -1).T / 3 ** 0.5:
+                    s = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
+                                  [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=float)
+                    dN = s * np.prod(1 + s * g, axis=1)[:, None] / (1 + s * g) / 8
+                    J = np.einsum("eai,aj->eij", X, dN)
+                    dj = np.linalg.det(J)
+                    self.assertTrue(np.all(dj > 0))
+                    vol += dj.sum()
+                self.assertAlmostEqual(vol, length * 2 * h * b, places=6)
+                self.assertEqual(len(np.unique(X[:, :, 2].round(9))), nz + 1)
+                x = X[:, :, 0]
+                dx = (x.max(axis=1) - x.min(axis=1))[x.max(axis=1) <= crack + 1e-9]
+                self.assertTrue(np.allclose(dx, crack / round(crack / 2.0)))   # --precrack-size 2
+                coh = md.blocks[1].connectivity
+                P = md.coords[np.vectorize(pos.get)(coh)]
+                self.assertTrue(np.array_equal(P[:, :4], P[:, 4:]))            # zero thickness, i+4 over i
+                self.assertEqual(len(np.intersect1d(coh[:, :4], coh[:, 4:])), 0)
+                self.assertTrue(np.allclose(P[:, :, 1], h))
+                area = 0.5 * np.cross(P[:, 2] - P[:, 0], P[:, 3] - P[:, 1])
+                self.assertTrue(np.all(area[:, 1] > 0))                        # towards the upper arm
+                self.assertAlmostEqual(area[:, 1].sum(), (length - crack) * b, places=9)
+                self.assertAlmostEqual(P[:, :, 0].min(), crack, places=9)
+                lower = set(md.blocks[0].connectivity[md.blocks[0].labels <= len(md.blocks[0].labels) // 2].ravel())
+                self.assertTrue(set(coh[:, :4].ravel()) <= lower)
+                self.assertEqual(len(md.nsets["LOAD"]), nz + 1)                # a line across the width
+                self.assertEqual(len(md.nsets["FIX_Z"]), 1)
+                if specimen == "enf":
+                    Q = md.coords[np.vectorize(pos.get)(md.blocks[2].connectivity)]
+                    a = 0.5 * np.cross(Q[:, 2] - Q[:, 0], Q[:, 3] - Q[:, 1])
+                    self.assertAlmostEqual(a[:, 1].sum(), crack * b, places=9)
+                contains(self, text, "*DYNAMIC, EXPLICIT\n" if specimen == "mmb" else "*STATIC\n")
+                contains(self, text, "*COHESIVE SECTION, ELSET=COHESIVE, MATERIAL=INTERFACE, RESPONSE="
+                                     "TRACTION SEPARATION, THICKNESS=SPECIFIED\n1.0\n")
+                if helpers.cleave_has("check"):
+                    r = cd.run_check(path, helpers.cleave_bin())
+                    self.assertFalse(r["errors"], r["errors"])
+                    self.assertFalse(r["unsupported"], r["unsupported"])
+                    self.assertEqual(r["elements"], {t: sum(len(blk.labels) for blk in md.blocks if blk.type == t)
+                                                     for t in types})
+                    self.assertEqual(r["nodes"], len(md.node_labels))
+        for bad in (["--element", "C3D8I", "--dim", "2"], ["--element", "CPS4I", "--dim", "3"],
+                    ["--element", "CPS4", "--width-elements", "2"], ["--arm-elements", "2"],
+                    ["--element", "C3D8R", "--plane-strain"]):
+            with self.subTest(bad=bad):
+                r = helpers.run_tool("gen-delamination", "-o", Path(TMP.name) / "bad.inp", *bad, check=False)
+                self.assertEqual(r.returncode, 2, r.stderr)
+
     @unittest.skipUnless(helpers.cleave_bin(), "CLEAVE_BIN is not set")
     def test_quadrilateral_dcb_against_cbt(self):
         # CPS4I arms: the run ends and its peak lies within 5 % of corrected beam theory (82.98 N
