@@ -1,12 +1,13 @@
 /// Speed of the explicit kernels on meshes built in memory (no deck reading).
 ///
 ///   bench_explicit CASE [--scale S] [--samples N]
-///     CASE: cps3 | c3d4 | fdem2d | fdem3d | cps4r | c3d8r | c3d8 | fdemhex
+///     CASE: cps3 | c3d4 | fdem2d | fdem3d | cps4r | c3d8r | c3d8 | c3d8i | fdemhex
 ///     cps3:   ~1M CPS3 on a conforming grid (1000 x 500 squares, 2 triangles each)
 ///     c3d4:   ~1M C3D4 on a conforming box (55^3 cubes, 6 tetrahedra each)
 ///     fdem2d: cps3 mesh with a COH2D4 on every interior edge (model::insert_cohesive)
 ///     fdem3d: c3d4 mesh with a COH3D6 on every interior face
-///     cps4r:  ~1M CPS4R (1000 x 1000 squares); c3d8r, c3d8: ~1M C3D8R / C3D8 (100^3 cubes)
+///     cps4r:  ~1M CPS4R (1000 x 1000 squares); c3d8r, c3d8, c3d8i: ~1M C3D8R / C3D8 / C3D8I
+///             (100^3 cubes)
 ///     fdemhex: 80^3 C3D8R (512000) with a COH3D8 on every interior face (1516800)
 ///   --scale S multiplies the element counts (e.g. 0.01 for a quick check).
 ///   --threads N runs only N threads (default: 1 and 2).
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(
         stderr,
-        "usage: bench_explicit cps3|c3d4|fdem2d|fdem3d|cps4r|c3d8r|c3d8|fdemhex [--scale S] "
+        "usage: bench_explicit cps3|c3d4|fdem2d|fdem3d|cps4r|c3d8r|c3d8|c3d8i|fdemhex [--scale S] "
         "[--samples N] [--threads N] [--cpu-time]\n");
     return 2;
   }
@@ -180,7 +181,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const bool bricks = which == "c3d8r" || which == "c3d8";
+  const bool bricks = which == "c3d8r" || which == "c3d8" || which == "c3d8i";
   const bool hex = which == "fdemhex";
   const bool three_d = which == "c3d4" || which == "fdem3d" || bricks || hex;
   const bool fdem = which == "fdem2d" || which == "fdem3d" || hex;
@@ -197,7 +198,9 @@ int main(int argc, char** argv) {
     m = test::hex_box(n, n, n, 1.0, 1.0, 1.0, ElementType::C3D8R);
   } else if (bricks) {
     const int n = std::max(2, static_cast<int>(std::lround(100.0 * std::cbrt(scale))));
-    m = test::brick_box(n, which == "c3d8" ? ElementType::C3D8 : ElementType::C3D8R);
+    m = test::brick_box(n, which == "c3d8"    ? ElementType::C3D8
+                           : which == "c3d8i" ? ElementType::C3D8I
+                                              : ElementType::C3D8R);
   } else if (which == "cps4r") {
     const int n = std::max(2, static_cast<int>(std::lround(1000.0 * std::sqrt(scale))));
     m = test::quad_grid(n, n, ElementType::CPS4R);

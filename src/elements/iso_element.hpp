@@ -332,13 +332,58 @@ template <int N> inline bool solve_small(double* A, double* b) {
   return true;
 }
 
-/// The internal dofs that make the internal-dof residual vanish at displacements u (Newton
-/// from the value in `alpha`, which is overwritten; one step is exact at small strain).
+/// Small strain: the inverse of the internal-dof stiffness Kaa = d fa / d alpha, which
+/// depends on neither u nor alpha, row-major (NA x NA) into `kinv`. Returns false for a
+/// singular Kaa (kinv is then left as it was).
+template <int DIM, int NPE, int NQ>
+bool internal_inverse(const double* G, const double* w, const double* Gt, const double* C,
+                      double* kinv) {
+  constexpr int NA = DIM * DIM, ND = NPE * DIM;
+  using D = Dual<NA>;
+  D ud[ND], ad[NA], f[ND], fa[NA];
+  for (int k = 0; k < NA; ++k)
+    ad[k].d[k] = 1.0;
+  bool inverted = false;
+  (void)incompatible_force<D, DIM, NPE, NQ>(G, w, Gt, ud, ad, C, false, f, fa, &inverted);
+  double X[NA * NA];
+  for (int c = 0; c < NA; ++c) {
+    double A[NA * NA], b[NA] = {};
+    b[c] = 1.0;
+    for (int i = 0; i < NA; ++i)
+      for (int j = 0; j < NA; ++j)
+        A[i * NA + j] = fa[i].d[j];
+    if (!solve_small<NA>(A, b)) return false;
+    for (int i = 0; i < NA; ++i)
+      X[i * NA + c] = b[i];
+  }
+  std::copy_n(X, NA * NA, kinv);
+  return true;
+}
+
+/// The internal dofs that make the internal-dof residual vanish at displacements u, from the
+/// value in `alpha`, which is overwritten. Small strain with `kinv` (internal_inverse; NaN in
+/// kinv[0] marks a singular Kaa): the residual is linear in alpha, so alpha -= Kaa^-1
+/// fa(u, alpha), one force evaluation in doubles. Otherwise Newton with a dual-number Kaa (one
+/// step is exact at small strain).
 /// Returns false when the local Newton does not converge (or *inverted is set).
 template <int DIM, int NPE, int NQ>
 bool solve_internal(const double* G, const double* w, const double* Gt, const double* u,
-                    const double* C, bool nlgeom, double* alpha, bool* inverted) {
+                    const double* C, bool nlgeom, double* alpha, bool* inverted,
+                    const double* kinv = nullptr) {
   constexpr int NA = DIM * DIM, ND = NPE * DIM;
+  if (!nlgeom && kinv && !std::isnan(kinv[0])) {
+    double f0[ND] = {}, fa0[NA] = {}, da[NA];
+    (void)incompatible_force<double, DIM, NPE, NQ>(G, w, Gt, u, alpha, C, false, f0, fa0, inverted);
+    for (int i = 0; i < NA; ++i) {
+      double acc = 0.0;
+      for (int j = 0; j < NA; ++j)
+        acc += kinv[i * NA + j] * fa0[j];
+      da[i] = acc;
+    }
+    for (int i = 0; i < NA; ++i)
+      alpha[i] -= da[i];
+    return !*inverted;
+  }
   using D = Dual<NA>;
   D ud[ND], ad[NA], f[ND], fa[NA];
   double umax = 0.0; // the scale of the internal dofs: they are displacements

@@ -59,6 +59,7 @@ void SolidBlock::iso_setup(const double* x) {
     if (_incompatible) {
       _gt.assign(n * static_cast<std::size_t>(_nq) * na, 0.0);
       _alpha.assign(n * na, 0.0);
+      _kinv.assign(n * na * na, 0.0);
     }
   } else {
     _gam.assign(n * static_cast<std::size_t>(_nh * npe), 0.0);
@@ -131,6 +132,16 @@ void SolidBlock::iso_setup(const double* x) {
               gt[k * d + j] = (dj != 0.0 ? j0 / dj : 0.0) * R0[j][k] * (-2.0 * xq[k]);
         }
       }
+    }
+    if (_incompatible) {
+      const std::size_t nq = static_cast<std::size_t>(_nq);
+      const bool ok =
+          d == 2
+              ? iso::internal_inverse<2, 4, 4>(&_gq[e * nq * nd], &_wq[e * nq], &_gt[e * nq * na],
+                                               _k.c.data(), &_kinv[e * na * na])
+              : iso::internal_inverse<3, 8, 8>(&_gq[e * nq * nd], &_wq[e * nq], &_gt[e * nq * na],
+                                               _k.c.data(), &_kinv[e * na * na]);
+      if (!ok) _kinv[e * na * na] = std::nan(""); // singular: the Newton path, as before
     }
     if (!(minj > 0.0) && _bad < 0) _bad = static_cast<std::int32_t>(e);
     const double iv = V != 0.0 ? 1.0 / V : 0.0;
@@ -347,7 +358,7 @@ SolidSums SolidBlock::iso_force(std::span<const double> u, std::span<const doubl
         const double* gq = &_gq[e * NQ * ND];
         const double* gt = &_gt[e * NQ * NA];
         if (!iso::solve_internal<DIM, NPE, NQ>(gq, &_wq[e * NQ], gt, ue, _k.c.data(), nlgeom, al,
-                                               &inv))
+                                               &inv, &_kinv[e * NA * NA]))
           inv = true; // folded, or the internal dofs found no equilibrium
         double fa[NA] = {};
         se += iso::incompatible_force<double, DIM, NPE, NQ>(gq, &_wq[e * NQ], gt, ue, al,
@@ -520,8 +531,8 @@ void SolidBlock::incompatible_tangent(std::span<const double> u, bool nlgeom, st
     const double* gt = &_gt[e * NQ * NA];
     double* al = &_alpha[e * NA]; // a warm start only: the solution depends on u alone
     bool inv = false;
-    (void)iso::solve_internal<DIM, NPE, NQ>(gq, &_wq[e * NQ], gt, ud, _k.c.data(), nlgeom, al,
-                                            &inv);
+    (void)iso::solve_internal<DIM, NPE, NQ>(gq, &_wq[e * NQ], gt, ud, _k.c.data(), nlgeom, al, &inv,
+                                            &_kinv[e * NA * NA]);
     D uu[ND], aa[NA], f[ND], fa[NA];
     for (int k = 0; k < ND; ++k) {
       uu[k] = D(ud[k]);
@@ -650,10 +661,10 @@ void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<do
       bool inv = false;
       if (d == 2)
         (void)iso::solve_internal<2, 4, 4>(&_gq[e * 4 * 8], &_wq[e * 4], &_gt[e * 4 * 4], ue,
-                                           _k.c.data(), nlgeom, al, &inv);
+                                           _k.c.data(), nlgeom, al, &inv, &_kinv[e * 16]);
       else
         (void)iso::solve_internal<3, 8, 8>(&_gq[e * 8 * 24], &_wq[e * 8], &_gt[e * 8 * 9], ue,
-                                           _k.c.data(), nlgeom, al, &inv);
+                                           _k.c.data(), nlgeom, al, &inv, &_kinv[e * 81]);
     }
     for (int q = 0; q < nq; ++q) {
       const double* g =

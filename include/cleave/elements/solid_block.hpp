@@ -225,6 +225,11 @@ private:
   /// incompatible: the condensed internal dofs of the last evaluation [e*dim*dim + k*dim + i],
   /// a warm start of their local solve (the solution depends on the displacements alone)
   mutable std::vector<double> _alpha;
+  /// incompatible: the inverse of each element's small-strain internal-dof stiffness
+  /// [e*na*na + r*na + c], na = dim*dim, so that a small-strain step solves the internal dofs
+  /// with one force evaluation (measured: C3D8I explicit at 1/12 of C3D8's rate without it);
+  /// not used with NLGEOM (Newton)
+  std::vector<double> _kinv;
 };
 
 } // namespace cleave::elements

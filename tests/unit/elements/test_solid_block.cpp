@@ -131,3 +131,61 @@ TEST_CASE(
   for (std::size_t i = 0; i < mv.size(); ++i)
     CHECK(test::rel_close(mv[i], ms[i], 1e-14));
 }
+
+TEST_CASE("SolidBlock, incompatible modes at small strain: the force is K u whatever the internal "
+          "dofs left by the last call") {
+  // the small-strain force solves the internal dofs with each element's cached Kaa^-1 from
+  // the last value (one force evaluation); the tangent condenses a dual-number Kaa of its own:
+  // K(0) u = f_int(u) to rounding, and the same force after any earlier displacement
+  for (const auto type : {ElementType::CPS4I, ElementType::C3D8I}) {
+    CAPTURE(model::name(type));
+    const bool three = type == ElementType::C3D8I;
+    model::Model m;
+    m.nodes.dim = three ? 3 : 2;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    for (int k = 0; k < (three ? 2 : 1); ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 3; ++i)
+          test::add_node(m, 1.3 * i + jitter(rng), 0.8 * j + jitter(rng), k + jitter(rng));
+    auto id = [](int i, int j, int k) { return k * 6 + j * 3 + i; };
+    std::vector<int> conn;
+    for (int e = 0; e < 2; ++e)
+      for (int k = 0; k < (three ? 2 : 1); ++k)
+        for (const auto [i, j] : {std::pair{e, 0}, {e + 1, 0}, {e + 1, 1}, {e, 1}})
+          conn.push_back(id(i, j, k));
+    test::add_block(m, type, "ALL", conn);
+    test::add_elastic(m, "STEEL", 200.0, 0.3);
+    test::add_section(m, model::Section::Kind::Solid, "ALL", "STEEL", 0.7);
+    test::finish(m);
+    Diagnostics diag;
+    auto disc = builder::discretize(m, false, diag);
+    REQUIRE_FALSE(diag.has_errors());
+    auto& b = disc.solids[0];
+    const int n = disc.n_dofs();
+    std::uniform_real_distribution<double> dist(-0.05, 0.05);
+    std::vector<double> u1(static_cast<std::size_t>(n)), u2(u1), v(u1.size(), 0.0);
+    for (std::size_t i = 0; i < u1.size(); ++i) {
+      u1[i] = dist(rng);
+      u2[i] = dist(rng);
+    }
+    const auto K = global_tangent(b, std::vector<double>(u1.size(), 0.0), false, n);
+    std::vector<double> f1(u1.size(), 0.0), f2(f1), f2again(f1);
+    b.add_internal_force(u2, v, false, 0.0, 0.0, f2); // internal dofs from zero
+    b.add_internal_force(u1, v, false, 0.0, 0.0, f1); // ... now from those of u2
+    b.add_internal_force(u2, v, false, 0.0, 0.0, f2again);
+    double fmax = 0.0, err_k = 0.0, err_warm = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double ku = 0.0;
+      for (int j = 0; j < n; ++j)
+        ku += K[static_cast<std::size_t>(i * n + j)] * u2[static_cast<std::size_t>(j)];
+      const auto ii = static_cast<std::size_t>(i);
+      fmax = std::max(fmax, std::abs(f2[ii]));
+      err_k = std::max(err_k, std::abs(ku + f2[ii])); // f holds -f_int
+      err_warm = std::max(err_warm, std::abs(f2again[ii] - f2[ii]));
+    }
+    CHECK(fmax > 1.0);
+    CHECK(err_k / fmax < 1e-12);
+    CHECK(err_warm / fmax < 1e-13);
+  }
+}
