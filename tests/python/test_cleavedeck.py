@@ -196,6 +196,19 @@ class Refusals(unittest.TestCase):
         with self.assertRaisesRegex(cd.DeckError, "not one cleave writes"):
             self.deck().add_elements("CAX4R", [5], [[1, 2, 3, 1]])
 
+    def test_mass_scaling(self):
+        step = cd.Step("S", cd.DynamicExplicit(1e-3), mass_scaling=[cd.FixedMassScaling(5e-8)])
+        self.assertEqual(step.lines()[:3], ["*STEP, NAME=S", "*DYNAMIC, EXPLICIT", ", 0.001"])
+        self.assertEqual(step.lines()[3], "*FIXED MASS SCALING, DT=5e-08, TYPE=BELOW MIN")
+        self.assertEqual(cd.FixedMassScaling(1e-7, "UNIFORM", "BULK").lines(),
+                         ["*FIXED MASS SCALING, DT=1e-07, TYPE=UNIFORM, ELSET=BULK"])
+        with self.assertRaisesRegex(cd.DeckError, "only in a \\*DYNAMIC, EXPLICIT step"):
+            cd.Step("S", cd.Static(0.1, 1.0), mass_scaling=[cd.FixedMassScaling(5e-8)]).lines()
+        with self.assertRaisesRegex(cd.DeckError, "DT must be positive"):
+            cd.FixedMassScaling(0.0).lines()
+        with self.assertRaisesRegex(cd.DeckError, "TYPE BELOW MIN"):
+            cd.FixedMassScaling(1e-7, "VARIABLE").lines()
+
 
 class History(unittest.TestCase):
     def test_read(self):

@@ -394,7 +394,7 @@ class Delamination(unittest.TestCase):
                                      "--specimen", specimen, "--element", etype, "--size", 1.0,
                                      "--precrack-size", 2.0, "--arm-elements", 2,
                                      "--width-elements", nz, "--stabilization", 3e-5,
-                                     *(["--explicit"] if specimen == "mmb" else []))
+                                     *(["--explicit", "--mass-scaling-dt", 5e-8] if specimen == "mmb" else []))
                 md = cd.read_mesh(path)
                 types = [blk.type for blk in md.blocks]
                 self.assertEqual(types, [etype, "COH3D8"] + (["COH3D8"] if specimen == "enf" else []))
@@ -434,7 +434,8 @@ class Delamination(unittest.TestCase):
                     Q = md.coords[np.vectorize(pos.get)(md.blocks[2].connectivity)]
                     a = 0.5 * np.cross(Q[:, 2] - Q[:, 0], Q[:, 3] - Q[:, 1])
                     self.assertAlmostEqual(a[:, 1].sum(), crack * b, places=9)
-                contains(self, text, "*DYNAMIC, EXPLICIT\n" if specimen == "mmb" else "*STATIC\n")
+                contains(self, text, "*DYNAMIC, EXPLICIT\n, 0.01\n*FIXED MASS SCALING, DT=5e-08, TYPE=BELOW MIN\n"
+                         if specimen == "mmb" else "*STATIC\n")
                 contains(self, text, "*COHESIVE SECTION, ELSET=COHESIVE, MATERIAL=INTERFACE, RESPONSE="
                                      "TRACTION SEPARATION, THICKNESS=SPECIFIED\n1.0\n")
                 if helpers.cleave_has("check"):
@@ -446,7 +447,7 @@ class Delamination(unittest.TestCase):
                     self.assertEqual(r["nodes"], len(md.node_labels))
         for bad in (["--element", "C3D8I", "--dim", "2"], ["--element", "CPS4I", "--dim", "3"],
                     ["--element", "CPS4", "--width-elements", "2"], ["--arm-elements", "2"],
-                    ["--element", "C3D8R", "--plane-strain"]):
+                    ["--element", "C3D8R", "--plane-strain"], ["--mass-scaling-dt", "5e-8"]):
             with self.subTest(bad=bad):
                 r = helpers.run_tool("gen-delamination", "-o", Path(TMP.name) / "bad.inp", *bad, check=False)
                 self.assertEqual(r.returncode, 2, r.stderr)

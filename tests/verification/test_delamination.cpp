@@ -466,3 +466,132 @@ TEST_CASE("delamination: 3-D DCB of C3D8R arms and COH3D8, static: peak within 3
           " %; ALLDMD ", c2.energy.back().ALLDMD, " (3-D ", E.ALLDMD, ")");
   CHECK(std::abs(c.peak() / c2.peak() - 1) < 0.01);
 }
+
+namespace {
+
+/// The 3-D DCB written by tools/gen-delamination --element C3D8I (issue 13): the isotropic DCB
+/// at width b = 1 (one brick across: plane stress, as CBT with E), L = 42, opened to 1.9 (crack
+/// to a ~ 35.5), bricks 0.25 mm on the bonded length and 1 mm on the free pre-crack arms
+/// (C3D8I bends exactly there), COH3D8 on the bonded length. Strength 100 MPa: at the preset's
+/// 57 MPa the peak of the cohesive model lies 3.6-3.7 % below CBT whatever the mesh (0.25 and
+/// 0.125 mm, 1, 2 or 4 bricks through the arm: the cohesive zone, ~2.8 mm, against a + chi h
+/// = 31 mm), at 150 MPa the explicit load rings at +-35 % as each point lets go over a short
+/// softening (docs/validation.md).
+const char* kBrickDcbArgs = "--preset isotropic-alfano --element C3D8I --width 1 --length 42 "
+                            "--opening 1.9 --tn0 100 --ts0 100 --size 0.25 --precrack-size 1";
+
+Cbt brick_cbt() {
+  Cbt cbt = isotropic_cbt();
+  cbt.b = 1.0;
+  return cbt;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+TEST_CASE("delamination: 3-D DCB from gen-delamination, C3D8I arms and COH3D8, static: peak "
+          "within 3 % of CBT") {
+  const double a0 = 30.0;
+  const Cbt cbt = brick_cbt();
+  TempDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  // two bricks through an arm; the viscosity of the 2-D test
+  const Curve c =
+      run(generate(dir, "dcb_c3d8i", cat(kBrickDcbArgs, " --arm-elements 2 --stabilization 3e-5")),
+          1.0);
+  const double seconds = seconds_since(t0);
+  REQUIRE(c.delta.back() == doctest::Approx(1.9));
+  MESSAGE("3-D DCB (C3D8I, COH3D8, gen-delamination): peak ", c.peak(), " N at ", c.delta_at_peak(),
+          " mm; CBT ", cbt.load(a0), " N at ", cbt.opening(a0), " mm; ", c.delta.size(),
+          " increments, ", seconds, " s");
+  CHECK(std::abs(c.peak() / cbt.load(a0) - 1) < 0.03);
+  // C3D8I bend exactly: the stiffness is CBT's to about 1 % (the root rotation of chi h)
+  const double k0 = c.load[1] / c.delta[1];
+  MESSAGE("initial stiffness ", k0, " N/mm, CBT ", 1 / cbt.compliance(a0));
+  CHECK(std::abs(k0 * cbt.compliance(a0) - 1) < 0.03);
+  int n = 0;
+  double worst = 0.0;
+  for (double a = a0 + 2; cbt.opening(a) <= c.delta.back(); a += 1.0, ++n) {
+    const double ours = interp(c.delta, c.load, cbt.opening(a));
+    INFO("a = ", a, ": delta ", cbt.opening(a), ", CBT ", cbt.load(a), " N, cleave ", ours, " N");
+    CHECK(std::abs(ours / cbt.load(a) - 1) < 0.03);
+    worst = std::max(worst, std::abs(ours / cbt.load(a) - 1));
+  }
+  CHECK(n >= 4);
+  const auto& E = c.energy.back();
+  const double a_end = cbt.crack_of(c.delta.back() / c.load.back());
+  const double w = kGc * cbt.b * (a_end - a0);
+  MESSAGE("propagation branch: largest difference ", 100 * worst, " %; ALLDMD ", E.ALLDMD,
+          " + ALLCD ", E.ALLCD, " vs G_c b (a - a0) = ", w, " (a = ", a_end, ")");
+  // 5 %, as the 2-D test: measured -3.5 %, the energy still held in the partly damaged
+  // process zone (about 2 mm at 100 MPa) against 5 mm of growth (C3D8R test at 150 MPa: +0.1 %)
+  CHECK(std::abs((E.ALLDMD + E.ALLCD) / w - 1) < 0.05);
+  CHECK(E.ALLCD < 0.03 * E.ALLDMD);
+  CHECK(std::abs(E.ALLWK - E.ALLIE()) < 0.01 * E.ALLWK);
+}
+
+/// The same DCB under *DYNAMIC, EXPLICIT, one brick through each arm (C3D8I bends exactly; its
+/// static twin, run here too, peaks 1 % lower than with two), smooth step over T = 10.4 ms (14
+/// periods of the arm's first bending mode at a0; the 2-D test's T = 24 ms is 33: a quarter
+/// of the cost is what keeps this run under a minute), and the bonded zone's 0.25 mm bricks
+/// mass-scaled to the 1 mm arms' increment (--mass-scaling-dt 5e-8, TYPE=BELOW MIN: dt 2.4e-8
+/// -> 4.2e-8, +63 % of the model's mass, all of it on the bonded length, where the arms hardly
+/// move before the crack reaches them). The load is compared after the 2-D test's moving
+/// average over T/100 (the arms ring at 10-50 kHz, raw peak +13 %, as cohesive points let go).
+/// Tolerances: peak 3 % as asked; the whole curve from half the critical opening within 6 %
+/// of the static one (measured 3.0 % at the 0.05 mm points below, 4.8 % at the worst of the
+/// history written every 2.6 us: at T = 10.4 ms the crack runs ahead of the static one for a
+/// moment after each jump; the 2-D test's 3 % holds at 33 periods); ALLKE / ALLIE 5 %
+/// (measured 3.6 %; 2-D at T = 24 ms: 0.8 %, at T = 12 ms: 3.2 %).
+TEST_CASE("delamination: 3-D DCB from gen-delamination, C3D8I arms and COH3D8, explicit: filtered "
+          "peak within 3 % of CBT and of the static run") {
+  const double a0 = 30.0, period = 0.0104, opening = 1.9;
+  const Cbt cbt = brick_cbt();
+  TempDir dir;
+  const std::string args = cat(kBrickDcbArgs, " --arm-elements 1");
+  auto t0 = std::chrono::steady_clock::now();
+  const Curve s = run(generate(dir, "dcb_c3d8i_static", cat(args, " --stabilization 3e-5")), 1.0);
+  const double s_seconds = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const Curve x = run(generate(dir, "dcb_c3d8i_explicit",
+                               cat(args, " --explicit --time ", period, " --mass-scaling-dt 5e-8")),
+                      1.0, 20);
+  const double x_seconds = seconds_since(t0);
+  REQUIRE(s.delta.back() == doctest::Approx(opening));
+  REQUIRE(x.delta.back() == doctest::Approx(opening).epsilon(1e-6));
+  std::vector<double> t;
+  for (std::size_t i = 0; i < x.energy.size(); ++i)
+    t.push_back(period * static_cast<double>(i) / static_cast<double>(x.energy.size() - 1));
+  const std::vector<double> pf = moving_average(t, x.load, period / 100);
+  const double peak = *std::max_element(pf.begin(), pf.end());
+  MESSAGE("3-D explicit DCB (C3D8I, T = ", period, " s): filtered peak ", peak, " N, raw peak ",
+          x.peak(), " N; static ", s.peak(), " N; CBT ", cbt.load(a0), " N; ", x_seconds,
+          " s (static twin ", s_seconds, " s)");
+  CHECK(std::abs(peak / cbt.load(a0) - 1) < 0.03);
+  CHECK(std::abs(peak / s.peak() - 1) < 0.03);
+  CHECK(std::abs(s.peak() / cbt.load(a0) - 1) < 0.03);
+  CHECK(x.peak() < 1.2 * s.peak()); // the raw ringing stays bounded (measured +13 %)
+  double worst = 0.0;
+  for (double d = 0.5 * cbt.opening(a0); d <= opening; d += 0.05) {
+    const double ps = interp(s.delta, s.load, d), px = interp(x.delta, pf, d);
+    INFO("delta ", d, ": static ", ps, " N, explicit ", px, " N");
+    CHECK(std::abs(px / ps - 1) < 0.06);
+    worst = std::max(worst, std::abs(px / ps - 1));
+  }
+  for (double a = a0 + 2; cbt.opening(a) <= opening; a += 1.0) {
+    const double px = interp(x.delta, pf, cbt.opening(a));
+    INFO("a = ", a, ": CBT ", cbt.load(a), " N, explicit ", px, " N");
+    CHECK(std::abs(px / cbt.load(a) - 1) < 0.05);
+  }
+  double ke_ratio = 0.0;
+  for (std::size_t i = 0; i < x.delta.size(); ++i)
+    if (x.delta[i] >= 0.5 * cbt.opening(a0))
+      ke_ratio = std::max(ke_ratio, x.energy[i].ALLKE / x.energy[i].ALLIE());
+  MESSAGE("explicit vs static: largest difference ", 100 * worst, " %; largest ALLKE/ALLIE ",
+          ke_ratio, "; ALLDMD ", x.energy.back().ALLDMD, " (static ", s.energy.back().ALLDMD, ")");
+  CHECK(ke_ratio < 0.05);
+  CHECK(std::abs(x.energy.back().ALLDMD / s.energy.back().ALLDMD - 1) < 0.05);
+}

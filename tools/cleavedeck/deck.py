@@ -20,7 +20,7 @@ __all__ = [
     "DeckError", "fmt_number", "fmt_real", "Elastic", "isotropic", "engineering_constants", "traction",
     "DamageInitiation", "DamageEvolution", "Material", "SolidSection", "CohesiveSection",
     "SectionControls", "Amplitude", "Boundary", "Cload", "NodeOutput", "ElementOutput",
-    "EnergyOutput", "Output", "DynamicExplicit", "Static", "Step", "GeneralContact",
+    "EnergyOutput", "Output", "DynamicExplicit", "FixedMassScaling", "Static", "Step", "GeneralContact",
     "ElementBlock", "Deck", "Card", "parse_cards", "MeshData", "read_mesh", "NODES_PER_ELEMENT",
 ]
 
@@ -368,6 +368,23 @@ class DynamicExplicit:
 
 
 @dataclass
+class FixedMassScaling:
+    """*FIXED MASS SCALING at the start of an explicit step: TYPE=BELOW MIN (default) scales
+    only the elements whose stable increment is below `dt` up to it."""
+    dt: float
+    type: str = "BELOW MIN"
+    elset: str | None = None
+
+    def lines(self) -> list[str]:
+        if not self.dt > 0:
+            raise DeckError(f"*FIXED MASS SCALING: DT must be positive, not {self.dt}")
+        if self.type not in ("BELOW MIN", "UNIFORM", "SET EQUAL DT"):
+            raise DeckError(f"*FIXED MASS SCALING: TYPE BELOW MIN, UNIFORM or SET EQUAL DT, not {self.type}")
+        return [_keyword("FIXED MASS SCALING", dt=fmt_real(self.dt), type=self.type,
+                         elset=_name(self.elset, "element set") if self.elset else None)]
+
+
+@dataclass
 class Static:
     initial: float
     period: float
@@ -390,11 +407,16 @@ class Step:
     boundaries: list = field(default_factory=list)
     loads: list = field(default_factory=list)
     outputs: list = field(default_factory=list)
+    mass_scaling: list = field(default_factory=list)   # FixedMassScaling (explicit steps)
 
     def lines(self) -> list[str]:
         nl = None if self.nlgeom is None else ("YES" if self.nlgeom else "NO")
         out = [_keyword("STEP", name=_name(self.name, "step"), nlgeom=nl, inc=self.inc)]
         out += self.procedure.lines()
+        for ms in self.mass_scaling:
+            if not isinstance(self.procedure, DynamicExplicit):
+                raise DeckError("*FIXED MASS SCALING: only in a *DYNAMIC, EXPLICIT step")
+            out += ms.lines()
         out += _boundary_lines(self.boundaries)
         for amp, group in _runs(self.loads, lambda c: c.amplitude):
             out.append(_keyword("CLOAD", amplitude=amp))
