@@ -340,12 +340,13 @@ template <class H> void Insertion::match_faces_as() {
   hf.reserve(static_cast<std::size_t>(n_solids * _nf));
   for (std::int64_t s = 0; s < n_solids; ++s) {
     const ElementGeometry& g = solid_geometry(s);
+    const NodeIndex* c = &_conn[static_cast<std::size_t>(_first[static_cast<std::size_t>(s)])];
     for (int f = 0; f < g.n_faces; ++f) {
-      const int fpn = g.faces[static_cast<std::size_t>(f)].size;
+      const LocalNodes& face = g.faces[static_cast<std::size_t>(f)];
+      const int fpn = face.size;
       std::array<std::uint32_t, 4> k{0, 0, 0, 0};
       for (int i = 0; i < fpn; ++i)
-        k[static_cast<std::size_t>(i)] =
-            static_cast<std::uint32_t>(_conn[static_cast<std::size_t>(face_corner(s, f, i))]);
+        k[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(c[face[i]]);
       sort_face_nodes(k, fpn);
       H& h = hf.emplace_back();
       h.id = static_cast<std::int32_t>(s * _nf + f);
