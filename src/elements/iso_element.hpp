@@ -70,6 +70,28 @@ template <class T, int DIM> inline void inverse_transpose(const T (&F)[3][3], T 
   }
 }
 
+/// H_ij += sum_a u_(a,i) g_(a,j) over N vectors (the NPE nodes' gradients, or the DIM
+/// incompatible modes with their internal dofs).
+template <class T, int DIM, int N>
+inline void add_gradient(const T* u, const double* g, T (&H)[3][3]) {
+  for (int a = 0; a < N; ++a)
+    for (int i = 0; i < DIM; ++i)
+      for (int j = 0; j < DIM; ++j)
+        H[i][j] += u[a * DIM + i] * g[a * DIM + j];
+}
+
+/// f_(a,i) += w sum_j P_ij g_(a,j) over N vectors.
+template <class T, int DIM, int N>
+inline void add_force(const T (&P)[3][3], const double* g, double w, T* f) {
+  for (int a = 0; a < N; ++a)
+    for (int i = 0; i < DIM; ++i) {
+      T acc = 0.0;
+      for (int j = 0; j < DIM; ++j)
+        acc += P[i][j] * g[a * DIM + j];
+      f[a * DIM + i] += w * acc;
+    }
+}
+
 /// The response at one point to the displacement gradient H: E = sym H (small strain) or
 /// (F^T F - I)/2 with F = I + H (NLGEOM), S = C E, and P = S or F S into `P`; returns S : E.
 /// `*inverted` is set when det F <= 0 (NLGEOM).
@@ -115,20 +137,10 @@ T full_force(const double* G, const double* w, const double* bm, double V0, bool
   if (!average) {
     for (int q = 0; q < NQ; ++q) {
       const double* g = G + q * NPE * DIM;
-      T H[3][3] = {};
-      for (int a = 0; a < NPE; ++a)
-        for (int i = 0; i < DIM; ++i)
-          for (int j = 0; j < DIM; ++j)
-            H[i][j] += u[a * DIM + i] * g[a * DIM + j];
-      T P[3][3] = {};
+      T H[3][3] = {}, P[3][3] = {};
+      add_gradient<T, DIM, NPE>(u, g, H);
       energy += 0.5 * w[q] * point_response<T, DIM>(H, C, nlgeom, P, inverted);
-      for (int a = 0; a < NPE; ++a)
-        for (int i = 0; i < DIM; ++i) {
-          T acc = 0.0;
-          for (int j = 0; j < DIM; ++j)
-            acc += P[i][j] * g[a * DIM + j];
-          f[a * DIM + i] += w[q] * acc;
-        }
+      add_force<T, DIM, NPE>(P, g, w[q], f);
     }
     return energy;
   }
@@ -253,20 +265,10 @@ T full_force(const double* G, const double* w, const double* bm, double V0, bool
 template <class T, int DIM, int NPE, int NH>
 T reduced_force(const double* bm, double V0, const double* gam, double khg, const double* hgm,
                 const T* u, const double* C, bool nlgeom, T* f, T* hourglass, bool* inverted) {
-  T H[3][3] = {};
-  for (int a = 0; a < NPE; ++a)
-    for (int i = 0; i < DIM; ++i)
-      for (int j = 0; j < DIM; ++j)
-        H[i][j] += u[a * DIM + i] * bm[a * DIM + j];
-  T P[3][3] = {};
+  T H[3][3] = {}, P[3][3] = {};
+  add_gradient<T, DIM, NPE>(u, bm, H);
   const T se = point_response<T, DIM>(H, C, nlgeom, P, inverted);
-  for (int a = 0; a < NPE; ++a)
-    for (int i = 0; i < DIM; ++i) {
-      T acc = 0.0;
-      for (int j = 0; j < DIM; ++j)
-        acc += P[i][j] * bm[a * DIM + j];
-      f[a * DIM + i] += V0 * acc;
-    }
+  add_force<T, DIM, NPE>(P, bm, V0, f);
   if (hgm) {
     constexpr int NQH = NH * DIM;
     T q[NQH];
@@ -316,32 +318,12 @@ T incompatible_force(const double* G, const double* w, const double* Gt, const T
   for (int q = 0; q < NQ; ++q) {
     const double* g = G + q * NPE * DIM;
     const double* gt = Gt + q * DIM * DIM;
-    T H[3][3] = {};
-    for (int a = 0; a < NPE; ++a)
-      for (int i = 0; i < DIM; ++i)
-        for (int j = 0; j < DIM; ++j)
-          H[i][j] += u[a * DIM + i] * g[a * DIM + j];
-    for (int k = 0; k < DIM; ++k)
-      for (int i = 0; i < DIM; ++i)
-        for (int j = 0; j < DIM; ++j)
-          H[i][j] += alpha[k * DIM + i] * gt[k * DIM + j];
-    T P[3][3] = {};
-    const T se = point_response<T, DIM>(H, C, nlgeom, P, inverted);
-    energy += 0.5 * w[q] * se;
-    for (int a = 0; a < NPE; ++a)
-      for (int i = 0; i < DIM; ++i) {
-        T acc = 0.0;
-        for (int j = 0; j < DIM; ++j)
-          acc += P[i][j] * g[a * DIM + j];
-        f[a * DIM + i] += w[q] * acc;
-      }
-    for (int k = 0; k < DIM; ++k)
-      for (int i = 0; i < DIM; ++i) {
-        T acc = 0.0;
-        for (int j = 0; j < DIM; ++j)
-          acc += P[i][j] * gt[k * DIM + j];
-        fa[k * DIM + i] += w[q] * acc;
-      }
+    T H[3][3] = {}, P[3][3] = {};
+    add_gradient<T, DIM, NPE>(u, g, H);
+    add_gradient<T, DIM, DIM>(alpha, gt, H);
+    energy += 0.5 * w[q] * point_response<T, DIM>(H, C, nlgeom, P, inverted);
+    add_force<T, DIM, NPE>(P, g, w[q], f);
+    add_force<T, DIM, DIM>(P, gt, w[q], fa);
   }
   return energy;
 }
@@ -401,6 +383,34 @@ bool internal_inverse(const double* G, const double* w, const double* Gt, const 
   }
   std::copy_n(X, NA * NA, kinv);
   return true;
+}
+
+/// Static condensation of the internal dofs: K = Kuu - Kua Kaa^-1 Kau (ND x ND, row-major) from
+/// one dual-number evaluation of the forces f (ND) and internal residuals fa (NA), seeded
+/// with the ND displacement derivatives first and the NA internal ones after them. Returns
+/// false when Kaa is singular (its columns are then taken as Kuu's).
+template <int ND, int NA, class D> bool condensed_stiffness(const D* f, const D* fa, double* K) {
+  bool ok = true;
+  for (int c = 0; c < ND; ++c) {
+    double A[NA * NA], b[NA];
+    for (int i = 0; i < NA; ++i) {
+      b[i] = fa[i].d[c];
+      for (int j = 0; j < NA; ++j)
+        A[i * NA + j] = fa[i].d[ND + j];
+    }
+    if (!solve_small<NA>(A, b)) {
+      ok = false;
+      for (auto& x : b)
+        x = 0.0;
+    }
+    for (int r = 0; r < ND; ++r) {
+      double acc = f[r].d[c];
+      for (int i = 0; i < NA; ++i)
+        acc -= f[r].d[ND + i] * b[i];
+      K[r * ND + c] = acc;
+    }
+  }
+  return ok;
 }
 
 /// The internal dofs that make the internal-dof residual vanish at displacements u, from the
@@ -488,23 +498,8 @@ bool enhanced_hourglass(const double* G, const double* w, const double* Gt, cons
   }
   bool inv = false;
   (void)incompatible_force<D, DIM, NPE, NQ>(G, w, Gt, uu, aa, C, false, f, fa, &inv);
-  // K_I = Kuu - Kua Kaa^-1 Kau
-  double K[ND * ND];
-  for (int c = 0; c < ND; ++c) {
-    double A[NA * NA], b[NA];
-    for (int i = 0; i < NA; ++i) {
-      b[i] = fa[i].d[c];
-      for (int j = 0; j < NA; ++j)
-        A[i * NA + j] = fa[i].d[ND + j];
-    }
-    if (!solve_small<NA>(A, b)) return false;
-    for (int r = 0; r < ND; ++r) {
-      double acc = f[r].d[c];
-      for (int i = 0; i < NA; ++i)
-        acc -= f[r].d[ND + i] * b[i];
-      K[r * ND + c] = acc;
-    }
-  }
+  double K[ND * ND]; // K_I
+  if (!condensed_stiffness<ND, NA>(f, fa, K)) return false;
   using D1 = Dual<ND>;
   D1 u1[ND], f1[ND] = {}, hg = 0.0;
   for (int k = 0; k < ND; ++k) {

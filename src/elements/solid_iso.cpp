@@ -654,29 +654,8 @@ void SolidBlock::incompatible_tangent(std::span<const double> u, bool nlgeom, st
     }
     (void)iso::incompatible_force<D, DIM, NPE, NQ>(gq, &_wq[e * NQ], gt, uu, aa, _k.c.data(),
                                                    nlgeom, f, fa, &inv);
-    // X = Kaa^-1 Kau, column by column
-    double X[NA][ND];
-    for (int c = 0; c < ND; ++c) {
-      double A[NA * NA], b[NA];
-      for (int i = 0; i < NA; ++i) {
-        b[i] = fa[i].d[c];
-        for (int j = 0; j < NA; ++j)
-          A[i * NA + j] = fa[i].d[ND + j];
-      }
-      if (!iso::solve_small<NA>(A, b))
-        for (auto& x : b)
-          x = 0.0;
-      for (int i = 0; i < NA; ++i)
-        X[i][c] = b[i];
-    }
-    double* K = ke.data() + static_cast<std::size_t>(ei) * ND * ND;
-    for (int r = 0; r < ND; ++r)
-      for (int c = 0; c < ND; ++c) {
-        double acc = f[r].d[c];
-        for (int i = 0; i < NA; ++i)
-          acc -= f[r].d[ND + i] * X[i][c];
-        K[r * ND + c] = acc;
-      }
+    (void)iso::condensed_stiffness<ND, NA>(f, fa,
+                                           ke.data() + static_cast<std::size_t>(ei) * ND * ND);
   }
 }
 

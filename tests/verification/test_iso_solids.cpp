@@ -114,6 +114,20 @@ bool on_boundary(const Built& b, int k) {
   return false;
 }
 
+/// The largest nodal force component of `f`, over all nodes and over the interior nodes
+/// (not on the bounding box): a patch test wants the second to vanish.
+std::pair<double, double> force_extent(const Built& b, const std::vector<double>& f) {
+  const int d = b.d.dim;
+  double fmax = 0.0, finner = 0.0;
+  for (int k = 0; k < b.d.n_nodes; ++k)
+    for (int i = 0; i < d; ++i) {
+      const double x = std::abs(f[static_cast<std::size_t>(k * d + i)]);
+      fmax = std::max(fmax, x);
+      if (!on_boundary(b, k)) finner = std::max(finner, x);
+    }
+  return {fmax, finner};
+}
+
 /// Voigt stress of the plane-stress, plane-strain or 3-D isotropic law for strain E (tensor).
 void isotropic_stress(const std::string& type, const double (&E)[3][3], double (&S)[3][3]) {
   const double lam = kE * kNu / ((1 + kNu) * (1 - 2 * kNu)), mu = kE / (2 * (1 + kNu));
@@ -162,13 +176,7 @@ TEST_CASE("isoparametric solids: patch test on a distorted mesh, small strain") 
     const auto u = linear_field(b, F);
     std::vector<double> v(u.size(), 0.0), f(u.size(), 0.0);
     const auto sums = blk.add_internal_force(u, v, false, 0.0, 0.0, f);
-    double fmax = 0.0, finner = 0.0;
-    for (int k = 0; k < b.d.n_nodes; ++k)
-      for (int i = 0; i < d; ++i) {
-        const double x = std::abs(f[static_cast<std::size_t>(k * d + i)]);
-        fmax = std::max(fmax, x);
-        if (!on_boundary(b, k)) finner = std::max(finner, x);
-      }
+    const auto [fmax, finner] = force_extent(b, f);
     CHECK(fmax > 1e-3);
     CHECK(finner < 1e-11 * fmax * 1e3);
     CHECK(sums.hourglass_energy < 1e-20); // linear fields do not excite hourglass modes
@@ -216,13 +224,7 @@ TEST_CASE("isoparametric solids: NLGEOM patch test, large rotation and stretch")
       std::vector<double> v(u.size(), 0.0), f(u.size(), 0.0);
       const auto sums = blk.add_internal_force(u, v, true, 0.0, 0.0, f);
       CHECK(sums.inverted < 0);
-      double fmax = 0.0, finner = 0.0;
-      for (int k = 0; k < b.d.n_nodes; ++k)
-        for (int i = 0; i < d; ++i) {
-          const double x = std::abs(f[static_cast<std::size_t>(k * d + i)]);
-          fmax = std::max(fmax, x);
-          if (!on_boundary(b, k)) finner = std::max(finner, x);
-        }
+      const auto [fmax, finner] = force_extent(b, f);
       if (!stretch) {
         CHECK(fmax < 1e-10 * kE); // a rigid rotation carries no force
         CHECK(sums.strain_energy < 1e-20 * kE);
@@ -561,13 +563,7 @@ TEST_CASE("isoparametric solids: ENHANCED on distorted meshes: patch test, tange
     const auto ul = linear_field(b, F);
     std::vector<double> v(ul.size(), 0.0), f(ul.size(), 0.0);
     const auto sums = blk.add_internal_force(ul, v, false, 0.0, 0.0, f);
-    double fmax = 0.0, finner = 0.0;
-    for (int k = 0; k < b.d.n_nodes; ++k)
-      for (int i = 0; i < d; ++i) {
-        const double x = std::abs(f[static_cast<std::size_t>(k * d + i)]);
-        fmax = std::max(fmax, x);
-        if (!on_boundary(b, k)) finner = std::max(finner, x);
-      }
+    const auto [fmax, finner] = force_extent(b, f);
     CHECK(finner < 1e-11 * fmax * 1e3);
     CHECK(std::abs(sums.hourglass_energy) < 1e-20);
     // small strain: the stiffness equals the incompatible-mode element's, element by element,
