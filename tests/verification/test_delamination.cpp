@@ -110,6 +110,21 @@ struct Curve {
   }
 };
 
+/// The propagation branch against CBT, crack lengths a0 + 2, a0 + 3, ... up to the end of the
+/// run: each load within `tol` of CBT's at the same opening. Returns the number of points
+/// checked and the worst relative difference.
+std::pair<int, double> check_branch(const Curve& c, const Cbt& cbt, double a0, double tol) {
+  int n = 0;
+  double worst = 0.0;
+  for (double a = a0 + 2; cbt.opening(a) <= c.delta.back(); a += 1.0, ++n) {
+    const double ours = interp(c.delta, c.load, cbt.opening(a));
+    INFO("a = ", a, ": delta ", cbt.opening(a), ", CBT ", cbt.load(a), " N, cleave ", ours, " N");
+    CHECK(std::abs(ours / cbt.load(a) - 1) < tol);
+    worst = std::max(worst, std::abs(ours / cbt.load(a) - 1));
+  }
+  return {n, worst};
+}
+
 Curve run(const fs::path& deck, double sign, std::int64_t every = 1,
           const std::function<void(model::Model&)>& tweak = {}) {
   Diagnostics diag;
@@ -175,12 +190,7 @@ TEST_CASE("delamination: isotropic DCB, static, peak and propagation within 3 % 
   const double k0 = c.load[1] / c.delta[1];
   CHECK(std::abs(k0 * cbt.compliance(a0) - 1) < 0.06);
   // the propagation branch, a0 + 2 to the end of the run
-  int n = 0;
-  for (double a = a0 + 2; cbt.opening(a) <= c.delta.back(); a += 1.0, ++n) {
-    const double ours = interp(c.delta, c.load, cbt.opening(a));
-    INFO("a = ", a, ": delta ", cbt.opening(a), ", CBT ", cbt.load(a), " N, cleave ", ours, " N");
-    CHECK(std::abs(ours / cbt.load(a) - 1) < 0.03);
-  }
+  const auto [n, worst] = check_branch(c, cbt, a0, 0.03);
   CHECK(n >= 8);
   // dissipation = G_c b (a - a0), a from the CBT compliance at the end of the run
   const auto& E = c.energy.back();
@@ -433,14 +443,7 @@ TEST_CASE("delamination: 3-D DCB of C3D8R arms and COH3D8, static: peak within 3
   CHECK(std::abs(k0 * cbt.compliance(a0) - 1) < 0.06);
   // the propagation branch sits about 3 % above CBT at this strength and mesh (the crack
   // advances element by element; 2-D CPS3 at t0 = 57: 1.6 %): 5 %, as the explicit DCB's
-  int n = 0;
-  double worst = 0.0;
-  for (double a = a0 + 2; cbt.opening(a) <= c.delta.back(); a += 1.0, ++n) {
-    const double ours = interp(c.delta, c.load, cbt.opening(a));
-    INFO("a = ", a, ": delta ", cbt.opening(a), ", CBT ", cbt.load(a), " N, cleave ", ours, " N");
-    CHECK(std::abs(ours / cbt.load(a) - 1) < 0.05);
-    worst = std::max(worst, std::abs(ours / cbt.load(a) - 1));
-  }
+  const auto [n, worst] = check_branch(c, cbt, a0, 0.05);
   CHECK(n >= 5);
   // the dissipation, damage and viscous, is G_c b (a - a0), a from the CBT compliance; the
   // viscous share is larger than at t0 = 57 (2-D: < 2 %): it is spent in the cut-back
@@ -512,14 +515,7 @@ TEST_CASE("delamination: 3-D DCB from gen-delamination, C3D8I arms and COH3D8, s
   const double k0 = c.load[1] / c.delta[1];
   MESSAGE("initial stiffness ", k0, " N/mm, CBT ", 1 / cbt.compliance(a0));
   CHECK(std::abs(k0 * cbt.compliance(a0) - 1) < 0.03);
-  int n = 0;
-  double worst = 0.0;
-  for (double a = a0 + 2; cbt.opening(a) <= c.delta.back(); a += 1.0, ++n) {
-    const double ours = interp(c.delta, c.load, cbt.opening(a));
-    INFO("a = ", a, ": delta ", cbt.opening(a), ", CBT ", cbt.load(a), " N, cleave ", ours, " N");
-    CHECK(std::abs(ours / cbt.load(a) - 1) < 0.03);
-    worst = std::max(worst, std::abs(ours / cbt.load(a) - 1));
-  }
+  const auto [n, worst] = check_branch(c, cbt, a0, 0.03);
   CHECK(n >= 4);
   const auto& E = c.energy.back();
   const double a_end = cbt.crack_of(c.delta.back() / c.load.back());

@@ -162,6 +162,21 @@ Eigen::MatrixXd global_tangent(const Built& b, const std::vector<double>& u, boo
   return K;
 }
 
+/// The critical increment 2 / omega_max of central differences (undamped) for the assembled
+/// stiffness K of the block with its lumped mass.
+double critical_increment(const Built& b, const Eigen::MatrixXd& K) {
+  const auto& blk = b.d.solids[0];
+  const int n = b.d.n_dofs(), d = b.d.dim;
+  std::vector<double> mass(static_cast<std::size_t>(b.d.n_nodes), 0.0);
+  blk.add_lumped_mass(mass);
+  Eigen::VectorXd s(n);
+  for (int k = 0; k < n; ++k)
+    s(k) = 1.0 / std::sqrt(mass[static_cast<std::size_t>(k / d)]);
+  const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
+  return 2.0 /
+         std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff());
+}
+
 } // namespace
 
 TEST_CASE("isoparametric solids: patch test on a distorted mesh, small strain") {
@@ -322,17 +337,10 @@ TEST_CASE("isoparametric solids: the stable increment bounds the critical one of
     CAPTURE(type);
     Built b = build(distorted_mesh(type) + material());
     const auto& blk = b.d.solids[0];
-    const int n = b.d.n_dofs(), d = b.d.dim;
+    const int n = b.d.n_dofs();
     const Eigen::MatrixXd K =
         global_tangent(b, std::vector<double>(static_cast<std::size_t>(n), 0.0), false);
-    std::vector<double> mass(static_cast<std::size_t>(b.d.n_nodes), 0.0);
-    blk.add_lumped_mass(mass);
-    Eigen::VectorXd s(n);
-    for (int k = 0; k < n; ++k)
-      s(k) = 1.0 / std::sqrt(mass[static_cast<std::size_t>(k / d)]);
-    const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
-    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff();
-    const double dt_crit = 2.0 / std::sqrt(lmax); // central differences, undamped
+    const double dt_crit = critical_increment(b, K); // central differences, undamped
     std::vector<double> dt(static_cast<std::size_t>(blk.size()));
     blk.stable_increments(dt, 0.0, 0.0, {});
     const double est = *std::min_element(dt.begin(), dt.end());
@@ -556,7 +564,7 @@ TEST_CASE("isoparametric solids: ENHANCED on distorted meshes: patch test, tange
     CAPTURE(type);
     Built b = build(distorted_mesh(type) + material(kNu, "HOURGLASS=ENHANCED"));
     auto& blk = b.d.solids[0];
-    const int d = b.d.dim, n = b.d.n_dofs();
+    const int n = b.d.n_dofs();
     // linear fields do not excite the enhanced hourglass forces either
     const double F[3][3] = {
         {1.002, 0.0007, -0.0004}, {-0.0011, 0.9985, 0.0009}, {0.0006, 0.0003, 1.0012}};
@@ -595,16 +603,9 @@ TEST_CASE("isoparametric solids: ENHANCED on distorted meshes: patch test, tange
     }
     CHECK(err / Kn.cwiseAbs().maxCoeff() < 1e-7);
     // the stable increment still bounds the critical one
-    std::vector<double> mass(static_cast<std::size_t>(b.d.n_nodes), 0.0);
-    blk.add_lumped_mass(mass);
-    Eigen::VectorXd s(n);
-    for (int k = 0; k < n; ++k)
-      s(k) = 1.0 / std::sqrt(mass[static_cast<std::size_t>(k / d)]);
-    const Eigen::MatrixXd A = s.asDiagonal() * K * s.asDiagonal();
-    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff();
     std::vector<double> dt(static_cast<std::size_t>(blk.size()));
     blk.stable_increments(dt, 0.0, 0.0, {});
-    const double est = *std::min_element(dt.begin(), dt.end()), crit = 2.0 / std::sqrt(lmax);
+    const double est = *std::min_element(dt.begin(), dt.end()), crit = critical_increment(b, K);
     INFO("estimate ", est, " critical ", crit);
     CHECK(est <= crit);
     CHECK(est > 0.3 * crit);
