@@ -329,8 +329,8 @@ const std::vector<Spec>& Reader::specs() {
        Spec::Step},
       {"NODE OUTPUT", {"NSET", "VARIABLE"}, {"TANGENTIAL"}, &R::h_output_group, Spec::Output},
       {"ELEMENT OUTPUT",
-       {"ELSET", "VARIABLE"},
-       {"DIRECTIONS", "POSITION", "EXTERIOR"},
+       {"ELSET", "VARIABLE", "POSITION"},
+       {"DIRECTIONS", "EXTERIOR"},
        &R::h_output_group,
        Spec::Output},
       {"ENERGY OUTPUT", {"ELSET", "VARIABLE"}, {}, &R::h_output_group, Spec::Output},
@@ -1817,6 +1817,26 @@ void Reader::h_output_group(const Card& c) {
   if (g.variables.empty() && o.kind == model::OutputRequest::Kind::History &&
       g.what != model::OutputGroup::What::Energy)
     _diag.warning(c.loc, c.title, "no output variables listed");
+  // POSITION=INTEGRATION POINTS: S and E also at each point (S_IP, E_IP), beside the element
+  // values; CENTROIDAL: the element values (the mean over the points)
+  if (const std::string pos = upper_value(c, "POSITION"); !pos.empty()) {
+    if (pos == "INTEGRATION POINTS") {
+      const std::vector<std::string> listed = g.variables;
+      for (const auto& v : listed)
+        if (v == "S" || v == "E")
+          g.variables.push_back(v + "_IP");
+        else if (v == "LE")
+          _diag.note(c.loc, c.title,
+                     "LE is written per element (the log of the element's mean deformation "
+                     "gradient), not at the integration points");
+    } else if (pos != "CENTROIDAL") {
+      _diag.note(c.loc, c.title,
+                 cat("POSITION=", pos,
+                     ": cleave writes element values (the mean over the "
+                     "integration points) and, with INTEGRATION POINTS, S and E "
+                     "at the points"));
+    }
+  }
   o.groups.push_back(std::move(g));
 }
 

@@ -660,8 +660,11 @@ void SolidBlock::mean_deformation_gradients(std::span<const double> u, std::span
 
 void SolidBlock::element_output(std::span<const double> u, bool nlgeom, std::span<double> stress,
                                 std::span<double> strain, std::span<double> volume,
-                                std::span<double> energy) const {
-  if (_isoparametric) return iso_output(u, nlgeom, stress, strain, volume, energy);
+                                std::span<double> energy, std::span<double> stress_ip,
+                                std::span<double> strain_ip, std::span<double> ivol) const {
+  if (_isoparametric)
+    return iso_output(u, nlgeom, stress, strain, volume, energy, stress_ip, strain_ip, ivol);
+
   const std::size_t n = static_cast<std::size_t>(_n);
   const int ns = n_stress_components(_dim);
   const auto d = static_cast<std::size_t>(_dim);
@@ -751,6 +754,10 @@ void SolidBlock::element_output(std::span<const double> u, bool nlgeom, std::spa
     }
     volume[e] = _vol[e] * J;
   }
+  // one integration point: the element's values
+  if (!stress_ip.empty()) std::copy(stress.begin(), stress.end(), stress_ip.begin());
+  if (!strain_ip.empty()) std::copy(strain.begin(), strain.end(), strain_ip.begin());
+  if (!ivol.empty()) std::copy(volume.begin(), volume.end(), ivol.begin());
 }
 
 } // namespace cleave::elements

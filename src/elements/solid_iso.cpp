@@ -723,7 +723,8 @@ void SolidBlock::iso_current_stable_increments(std::span<const double> u, std::s
 
 void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<double> stress,
                             std::span<double> strain, std::span<double> volume,
-                            std::span<double> energy) const {
+                            std::span<double> energy, std::span<double> stress_ip,
+                            std::span<double> strain_ip, std::span<double> ivol) const {
   // Per element: the volume-weighted mean over the points of the Cauchy stress and of the
   // strain (small strain E, or Green-Lagrange under NLGEOM, as the simplex kernels), with the
   // averaged dilatation of the full elements applied.
@@ -829,6 +830,7 @@ void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<do
           se += S[i][j] * E[i][j];
       se_total += 0.5 * w * se;
       const double J = nlgeom ? (d == 2 ? iso::det<double, 2>(F) : iso::det<double, 3>(F)) : 1.0;
+      double sig_q[3][3];
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
           double s = S[i][j];
@@ -841,9 +843,23 @@ void SolidBlock::iso_output(std::span<const double> u, bool nlgeom, std::span<do
           }
           sig_m[i][j] += w * s;
           eps_m[i][j] += w * E[i][j];
+          sig_q[i][j] = s;
         }
       vcur += w * Jq[q];
       wsum += w;
+      const std::size_t at = e * static_cast<std::size_t>(nq) + static_cast<std::size_t>(q);
+      if (!stress_ip.empty() || !strain_ip.empty()) {
+        double* so =
+            stress_ip.empty() ? nullptr : stress_ip.data() + at * static_cast<std::size_t>(ns);
+        double* eo =
+            strain_ip.empty() ? nullptr : strain_ip.data() + at * static_cast<std::size_t>(ns);
+        constexpr int vi[6] = {0, 1, 2, 0, 0, 1}, vj[6] = {0, 1, 2, 1, 2, 2};
+        for (int c = 0; c < ns; ++c) {
+          if (so) so[c] = sig_q[vi[c]][vj[c]];
+          if (eo) eo[c] = (c >= 3 ? 2.0 : 1.0) * E[vi[c]][vj[c]];
+        }
+      }
+      if (!ivol.empty()) ivol[at] = nlgeom ? w * Jq[q] : w;
     }
     const double iw = wsum > 0.0 ? 1.0 / wsum : 0.0;
     double* so = stress.data() + e * static_cast<std::size_t>(ns);

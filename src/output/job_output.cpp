@@ -37,9 +37,9 @@ std::vector<std::string> preselect_history(Step::Procedure p) {
 }
 
 std::vector<std::string> all_field_variables() {
-  return {"U",        "V",       "A",        "RF",   "CF",     "COORD", "S",
-          "MISES",    "E",       "LE",       "EVOL", "STATUS", "SDEG",  "MAXSCRT",
-          "QUADSCRT", "MAXECRT", "QUADECRT", "ELSE", "ELDMD",  "ELCD"};
+  return {"U",        "V",    "A",     "RF",     "CF",   "COORD",   "S",        "MISES",
+          "E",        "LE",   "EVOL",  "STATUS", "SDEG", "MAXSCRT", "QUADSCRT", "MAXECRT",
+          "QUADECRT", "ELSE", "ELDMD", "ELCD",   "IVOL", "S_IP",    "E_IP"};
 }
 
 // ------------------------------------------------------------------ schedules

@@ -80,9 +80,23 @@ ElementSource solid_source(const elements::SolidBlock& blk, const State& s) {
                    {"ELSE", {}}};
   for (auto& c : src.variables[2].components)
     c.insert(0, 1, 'L');
+  // at the integration points (POSITION=INTEGRATION POINTS; IVOL by name): point q of
+  // component C is "C_q", q from 1
+  const int np = blk.n_points();
+  auto per_point = [np](const std::vector<std::string>& base) {
+    std::vector<std::string> c;
+    for (int q = 1; q <= np; ++q)
+      for (const auto& b : base)
+        c.push_back(cat(b, "_", q));
+    return c;
+  };
+  src.variables.push_back({"S_IP", per_point(stress_components(dim, 'S'))});
+  src.variables.push_back({"E_IP", per_point(stress_components(dim, 'E'))});
+  src.variables.push_back({"IVOL", np > 1 ? per_point({"IVOL"}) : std::vector<std::string>{}});
   src.evaluate = [&blk, &s, dim](const output::Snapshot& snap, const ElementOut& out) {
     const auto S = out("S"), E = out("E");
-    blk.element_output(s.u, snap.nlgeom, S, E, out("EVOL"), out("ELSE"));
+    blk.element_output(s.u, snap.nlgeom, S, E, out("EVOL"), out("ELSE"), out("S_IP"), out("E_IP"),
+                       out("IVOL"));
     const auto ns = static_cast<std::size_t>(elements::SolidBlock::n_stress_components(dim));
     von_mises(S, ns, out("MISES"));
     const auto LE = out("LE");

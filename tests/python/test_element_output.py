@@ -124,6 +124,41 @@ class QuadsAndBricks(unittest.TestCase):
     def test_c3d6(self):
         self.run_one("C3D6", "wedge", 6)
 
+    def test_integration_point_output(self):
+        """POSITION=INTEGRATION POINTS writes S and E at each point beside the element values,
+        IVOL the points' volumes: the IVOL-weighted mean of the points is the element value,
+        IVOL sums to EVOL; one-point elements repeat the element's values."""
+        import h5py
+        for etype, npts in (("C3D8", 8), ("C3D6", 2), ("CPE4I", 4), ("CPS4R", 1)):
+            with self.subTest(etype=etype), tempfile.TemporaryDirectory() as tmp:
+                deck = Path(tmp) / "ip.inp"
+                text, volume = grid_deck(etype, n=2)
+                text = text.replace("*ELEMENT OUTPUT\nS, LE, EVOL\n",
+                                    "*ELEMENT OUTPUT, POSITION=INTEGRATION POINTS\n"
+                                    "S, E, EVOL, IVOL\n")
+                deck.write_text(text)
+                out = Path(tmp) / "out"
+                r = subprocess.run([EXE, "run", str(deck), "--output-dir", str(out), "--quiet"],
+                                   capture_output=True, text=True, timeout=300)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                with h5py.File(out / "ip.h5", "r") as f:
+                    fr = f["frames"][sorted(f["frames"])[-1]]["solid"]
+                    S, Sip, E, Eip = (fr[k][()] for k in ("S", "S_IP", "E", "E_IP"))
+                    ev, iv = fr["EVOL"][()].reshape(-1), fr["IVOL"][()].reshape(len(S), -1)
+                nc = S.shape[1]
+                self.assertEqual(Sip.shape, (len(S), npts * nc))
+                self.assertEqual(iv.shape[1], npts)
+                np.testing.assert_allclose(iv.sum(axis=1), ev, rtol=1e-12)
+                # the element value is the mean over the points weighted by their reference
+                # volumes; IVOL is the current one (NLGEOM: times det F at the point, here
+                # within 1e-5 of the element's): the IVOL-weighted mean agrees to 1e-4
+                w = iv / iv.sum(axis=1, keepdims=True)
+                for A, Aip in ((S, Sip), (E, Eip)):
+                    mean = np.einsum("eq,eqc->ec", w, Aip.reshape(len(S), npts, nc))
+                    np.testing.assert_allclose(mean, A, rtol=1e-4, atol=1e-9 * np.abs(A).max())
+                if npts > 1:  # a bar pulled at one end with NLGEOM: the points differ a little
+                    self.assertGreater(np.ptp(Sip.reshape(len(S), npts, nc)[:, :, 0], axis=1).max(), 0)
+
     def test_wedges_with_cohesive_everywhere(self):
         import meshio
         with tempfile.TemporaryDirectory() as tmp:

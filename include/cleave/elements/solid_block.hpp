@@ -128,9 +128,15 @@ public:
   /// Per-element output: Cauchy stress S (4 comps in 2-D: 11 22 33 12; 6 in 3-D), strain E
   /// (small strain) or logarithmic-like Green-Lagrange strain LE (same layout), volume, and
   /// (if `energy` is not empty) the element's strain energy, its share of ALLSE.
+  /// With `stress_ip`, `strain_ip` (n_points() x components per element) and `ivol`
+  /// (n_points() per element) not empty, the same at each integration point: Cauchy stress,
+  /// strain and the point's current volume (its weight, times det F under NLGEOM).
   void element_output(std::span<const double> u, bool nlgeom, std::span<double> stress,
                       std::span<double> strain, std::span<double> volume,
-                      std::span<double> energy = {}) const;
+                      std::span<double> energy = {}, std::span<double> stress_ip = {},
+                      std::span<double> strain_ip = {}, std::span<double> ivol = {}) const;
+  /// Integration points per element (1 for the simplices and the reduced elements).
+  int n_points() const { return _isoparametric ? _nq : 1; }
   static int n_stress_components(int dim) { return dim == 2 ? 4 : 6; }
   /// The element's volume-mean deformation gradient F = I + sum_a u_a (x) b_a, b_a the mean
   /// gradient of N_a (the constant gradient of a simplex), 9 values per element, row-major;
@@ -183,8 +189,9 @@ private:
   void iso_current_stable_increments(std::span<const double> u, std::span<double> dt, double b1,
                                      std::span<const double> scale) const;
   void iso_output(std::span<const double> u, bool nlgeom, std::span<double> stress,
-                  std::span<double> strain, std::span<double> volume,
-                  std::span<double> energy) const;
+                  std::span<double> strain, std::span<double> volume, std::span<double> energy,
+                  std::span<double> stress_ip, std::span<double> strain_ip,
+                  std::span<double> ivol) const;
 
   template <bool NLGEOM, bool VISC>
   SolidSums force_2d(std::span<const double> u, std::span<const double> v, double b1, double b2,

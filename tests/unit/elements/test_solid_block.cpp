@@ -152,7 +152,7 @@ TEST_CASE("SolidBlock, incompatible modes at small strain: the force is K u what
     std::vector<int> conn;
     for (int e = 0; e < 2; ++e)
       for (int k = 0; k < (three ? 2 : 1); ++k)
-        for (const auto [i, j] : {std::pair{e, 0}, {e + 1, 0}, {e + 1, 1}, {e, 1}})
+        for (const auto& [i, j] : {std::pair{e, 0}, {e + 1, 0}, {e + 1, 1}, {e, 1}})
           conn.push_back(id(i, j, k));
     test::add_block(m, type, "ALL", conn);
     test::add_elastic(m, "STEEL", 200.0, 0.3);
