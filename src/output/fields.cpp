@@ -87,6 +87,7 @@ void Sampler::evaluate(std::size_t gi) {
       const auto v = std::find_if(src.variables.begin(), src.variables.end(),
                                   [&](const ElementVariable& x) { return x.name == name; });
       CLEAVE_ASSERT(v != src.variables.end(), "variable ", name, " was not declared");
+      if (v->on_demand && !_wanted.count(v->name)) return {};
       Field& f = _elem[{gi, std::string(name)}];
       const auto nc = static_cast<std::size_t>(v->n_components());
       if (f.values.size() != rows * nc) f.values.resize(rows * nc);
@@ -105,9 +106,10 @@ const Field* Sampler::element(std::size_t gi, const std::string& var) {
   std::string key = var;
   for (const auto& [alias, name] : first.aliases)
     if (alias == var) key = name;
-  if (std::none_of(first.variables.begin(), first.variables.end(),
-                   [&](const ElementVariable& v) { return v.name == key; }))
-    return nullptr;
+  const auto v = std::find_if(first.variables.begin(), first.variables.end(),
+                              [&](const ElementVariable& x) { return x.name == key; });
+  if (v == first.variables.end()) return nullptr;
+  if (v->on_demand && _wanted.insert(key).second) _done.erase(gi); // evaluate it too
   if (!_done.count(gi)) evaluate(gi);
   auto it = _elem.find({gi, key});
   return it == _elem.end() ? nullptr : &it->second;

@@ -90,9 +90,10 @@ ElementSource solid_source(const elements::SolidBlock& blk, const State& s) {
         c.push_back(cat(b, "_", q));
     return c;
   };
-  src.variables.push_back({"S_IP", per_point(stress_components(dim, 'S'))});
-  src.variables.push_back({"E_IP", per_point(stress_components(dim, 'E'))});
-  src.variables.push_back({"IVOL", np > 1 ? per_point({"IVOL"}) : std::vector<std::string>{}});
+  src.variables.push_back({"S_IP", per_point(stress_components(dim, 'S')), true});
+  src.variables.push_back({"E_IP", per_point(stress_components(dim, 'E')), true});
+  src.variables.push_back(
+      {"IVOL", np > 1 ? per_point({"IVOL"}) : std::vector<std::string>{}, true});
   src.evaluate = [&blk, &s, dim](const output::Snapshot& snap, const ElementOut& out) {
     const auto S = out("S"), E = out("E");
     blk.element_output(s.u, snap.nlgeom, S, E, out("EVOL"), out("ELSE"), out("S_IP"), out("E_IP"),

@@ -59,6 +59,8 @@ private:
   std::map<std::string, Field> _nodal;
   std::map<std::pair<std::size_t, std::string>, Field> _elem;
   std::set<std::size_t> _done; ///< grids evaluated at this snapshot
+  /// on-demand variables some request has asked for (kept from snapshot to snapshot)
+  std::set<std::string> _wanted;
 };
 
 } // namespace cleave::output

@@ -44,6 +44,9 @@ struct NodalSource {
 struct ElementVariable {
   std::string name;
   std::vector<std::string> components;
+  /// Computed only once a request has asked for it (large per-point arrays): until then
+  /// `ElementOut` gives an empty span for it, and evaluate must accept that.
+  bool on_demand = false;
   int n_components() const { return components.empty() ? 1 : static_cast<int>(components.size()); }
 };
 
