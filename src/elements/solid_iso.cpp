@@ -20,7 +20,7 @@ constexpr int kMaxQ = 8; // integration points of a brick
 
 /// Hourglass base vectors h_m(a) at the corners: xi eta (2-D); eta zeta, xi zeta, xi eta,
 /// xi eta zeta (3-D), Flanagan and Belytschko (1981).
-double hourglass_base(int dim, int m, int a) {
+constexpr double hourglass_base(int dim, int m, int a) {
   const auto& c = model::kCorners[static_cast<std::size_t>(a)];
   if (dim == 2) return c[0] * c[1];
   switch (m) {
@@ -32,22 +32,13 @@ double hourglass_base(int dim, int m, int a) {
 }
 
 /// hourglass_base as compile-time constants (+-1) for the vectorised kernel:
-/// kHourglassSign<DIM>[m][a].
+/// kHourglassSign<DIM>.s[m][a].
 template <int DIM> struct HourglassSigns { double s[DIM == 2 ? 1 : 4][DIM == 2 ? 4 : 8]; };
 template <int DIM> constexpr HourglassSigns<DIM> make_hourglass_signs() {
-  constexpr double c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                              {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
   HourglassSigns<DIM> h{};
-  for (int a = 0; a < (DIM == 2 ? 4 : 8); ++a) {
-    if constexpr (DIM == 2) {
-      h.s[0][a] = c[a][0] * c[a][1];
-    } else {
-      h.s[0][a] = c[a][1] * c[a][2];
-      h.s[1][a] = c[a][0] * c[a][2];
-      h.s[2][a] = c[a][0] * c[a][1];
-      h.s[3][a] = c[a][0] * c[a][1] * c[a][2];
-    }
-  }
+  for (int m = 0; m < (DIM == 2 ? 1 : 4); ++m)
+    for (int a = 0; a < (DIM == 2 ? 4 : 8); ++a)
+      h.s[m][a] = hourglass_base(DIM, m, a);
   return h;
 }
 template <int DIM> constexpr HourglassSigns<DIM> kHourglassSign = make_hourglass_signs<DIM>();
@@ -88,6 +79,8 @@ void SolidBlock::iso_setup(const double* x) {
     _gam.assign(n * static_cast<std::size_t>(_nh * npe), 0.0);
     _khg.assign(n, 0.0);
     if (enhanced) _hgm.assign(n * static_cast<std::size_t>(_nh * d * _nh * d), 0.0);
+    constexpr auto W = static_cast<std::size_t>(kChunk);
+    _hx_c.assign((n + W - 1) / W * static_cast<std::size_t>(_nh * d) * W, 0.0);
     _chg.assign(n, 0.0);
   }
   _bm.assign(n * nd, 0.0);
@@ -142,24 +135,15 @@ void SolidBlock::iso_setup(const double* x) {
           bm[a * d + i] += w * gx[a][i];
           gsum += w * gx[a][i] * gx[a][i];
         }
-      if (enhanced) {
-        for (int a = 0; a < npe; ++a)
-          for (int i = 0; i < d; ++i)
-            eg[(q * npe + a) * d + i] = gx[a][i];
-        ew[q] = w;
-        const double* xq = xi[static_cast<std::size_t>(q)].data();
-        for (int k = 0; k < d; ++k)
-          for (int j = 0; j < d; ++j)
-            et[(q * d + k) * d + j] = (dj != 0.0 ? j0 / dj : 0.0) * R0[j][k] * (-2.0 * xq[k]);
-      }
-      if (full) {
-        double* gq = &_gq[(e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q)) * nd];
+      if (full || enhanced) { // the point's data: the element's arrays, or ENHANCED's local ones
+        const std::size_t q0 = full ? e * static_cast<std::size_t>(_nq) : 0;
+        double* gq = (full ? &_gq[q0 * nd] : eg) + static_cast<std::size_t>(q) * nd;
         for (int a = 0; a < npe; ++a)
           for (int i = 0; i < d; ++i)
             gq[a * d + i] = gx[a][i];
-        _wq[e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q)] = w;
-        if (_incompatible) { // gt_k = (j0 / j) J0^-T e_k d(1 - xi_k^2)/dxi_k
-          double* gt = &_gt[(e * static_cast<std::size_t>(_nq) + static_cast<std::size_t>(q)) * na];
+        (full ? &_wq[q0] : ew)[q] = w;
+        if (_incompatible || enhanced) { // gt_k = (j0 / j) J0^-T e_k d(1 - xi_k^2)/dxi_k
+          double* gt = (full ? &_gt[q0 * na] : et) + static_cast<std::size_t>(q) * na;
           const double* xq = xi[static_cast<std::size_t>(q)].data();
           for (int k = 0; k < d; ++k)
             for (int j = 0; j < d; ++j)
@@ -247,7 +231,6 @@ void SolidBlock::iso_setup(const double* x) {
       // the chunked copy of h_m . x for the vectorised kernel
       constexpr auto W = static_cast<std::size_t>(kChunk);
       const auto nhx = static_cast<std::size_t>(_nh * d);
-      if (e == 0) _hx_c.assign((n + W - 1) / W * nhx * W, 0.0);
       for (int m = 0; m < _nh; ++m)
         for (int j = 0; j < d; ++j)
           _hx_c[((e / W) * nhx + static_cast<std::size_t>(m * d + j)) * W + e % W] = hxe[m * 3 + j];

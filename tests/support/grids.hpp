@@ -122,12 +122,9 @@ inline model::Model hex_box(int nx, int ny, int nz, double hx = 1.0, double hy =
   return m;
 }
 
-/// hex_box's bricks each cut into two C3D6 by the plane through their edges 1-5 and 3-7 (the
-/// wedges 1-2-3 / 5-6-7 and 1-3-4 / 5-7-8); labels from 1.
-inline model::Model wedge_box(int nx, int ny, int nz, double hx = 1.0, double hy = 1.0,
-                              double hz = 1.0) {
-  model::Model m = hex_box(nx, ny, nz, hx, hy, hz);
-  auto& b = m.blocks[0];
+/// Cuts each brick of `b` (8 nodes, Abaqus's order) into two C3D6 by the plane through its
+/// edges 1-5 and 3-7: the wedges 1-2-3 / 5-6-7 and 1-3-4 / 5-7-8; labels from `first_label`.
+inline void split_into_wedges(model::ElementBlock& b, std::int64_t first_label = 1) {
   std::vector<NodeIndex> w;
   w.reserve(b.connectivity.size() / 8 * 12);
   for (std::size_t e = 0; e < b.connectivity.size() / 8; ++e) {
@@ -138,7 +135,14 @@ inline model::Model wedge_box(int nx, int ny, int nz, double hx = 1.0, double hy
   b.connectivity = std::move(w);
   b.labels.clear();
   for (std::size_t e = 0; e < b.connectivity.size() / 6; ++e)
-    b.labels.push_back(ElementLabel{static_cast<std::int64_t>(e) + 1});
+    b.labels.push_back(ElementLabel{first_label + static_cast<std::int64_t>(e)});
+}
+
+/// hex_box's bricks each cut into two C3D6 (split_into_wedges); labels from 1.
+inline model::Model wedge_box(int nx, int ny, int nz, double hx = 1.0, double hy = 1.0,
+                              double hz = 1.0) {
+  model::Model m = hex_box(nx, ny, nz, hx, hy, hz);
+  split_into_wedges(m.blocks[0]);
   m.build_lookups();
   return m;
 }

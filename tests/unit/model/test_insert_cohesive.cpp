@@ -7,6 +7,7 @@
 #include <numeric>
 #include <set>
 
+#include "../../support/grids.hpp"
 #include "cleave/model/insert_cohesive.hpp"
 
 using namespace cleave;
@@ -602,19 +603,8 @@ TEST_CASE("insert_cohesive: quadrilaterals get COH2D4, and mixed meshes: triangl
     // nodes moved: COH3D6 on the triangles between layers, COH3D8 on the sides
     const int n = 3;
     Model m = bricks3d(n, ElementType::C3D8, 0.1);
-    auto& b = m.blocks[0];
-    std::vector<NodeIndex> w;
-    for (std::int32_t e = 0; e < b.size(); ++e) {
-      const NodeIndex* c = &b.connectivity[static_cast<std::size_t>(e) * 8];
-      w.insert(w.end(), {c[0], c[1], c[2], c[4], c[5], c[6]});
-      w.insert(w.end(), {c[0], c[2], c[3], c[4], c[6], c[7]});
-    }
-    b.type = ElementType::C3D6;
-    b.connectivity = w;
-    b.labels.clear();
-    for (std::size_t e = 0; e < w.size() / 6; ++e)
-      b.labels.push_back(ElementLabel{100 + static_cast<std::int64_t>(e)});
-    m.element_sets.clear();
+    test::split_into_wedges(m.blocks[0], 100);
+    m.element_sets.clear(); // LOW and HIGH listed the bricks
     m.build_lookups();
     const Model before = m;
     Diagnostics diag;
